@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.22)
+project(forcelab VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Programs land in <build>/bin as the contract says.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+set(FORCELAB_SANITIZE "" CACHE STRING "Sanitizers to build with: address;undefined or thread (empty: none)")
+option(FORCELAB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(FORCELAB_BUILD_UI "Build the SDL2/ImGui/OSMesa front end" ON)
+option(FORCELAB_BUILD_BENCH "Build forcelab_bench" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(FORCELAB_SANITIZE)
+  string(REPLACE ";" "," _san "${FORCELAB_SANITIZE}")
+  add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${_san})
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+find_package(Threads REQUIRED)
+if(FORCELAB_BUILD_UI)
+  find_package(SDL2 REQUIRED)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+endif()
+
+# Where the program finds its assets when a scenario path is not next to the scenario.
+set(FORCELAB_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+
+add_subdirectory(control)
+add_subdirectory(physics)
+if(FORCELAB_BUILD_UI)
+  add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,94 @@
+// The plant: the arm, its actuators, its sensors and the surfaces, simulated in Bullet (float64).
+// Nothing here is visible to a controller except through SensorReadings, as on a real arm.
+#pragma once
+
+#include <memory>
+#include <random>
+#include <string>
+
+#include "control/arm_description.hpp"
+#include "control/types.hpp"
+
+namespace forcelab::physics {
+
+using control::Iso3;
+using control::Vec3;
+using control::Vec6;
+
+struct SurfaceSpec {
+  enum class Kind { kTable, kWall } kind = Kind::kTable;
+  double stiffness = 1e4;     // N/m
+  double damping = 20;        // N s/m
+  double friction = 0.3;      // Coulomb coefficient
+  Vec3 position = Vec3(0.9, 0, 0);   // world: centre of the contact face
+  Vec3 size = Vec3(0.8, 0.8, 0.05);  // extents along the face (u, v) and thickness
+};
+
+/// World <- task frame of a surface: origin at the centre of the contact face, +z into it.
+Iso3 taskFrame(const SurfaceSpec& s);
+
+struct ActuatorSpec {
+  double torque_scale = 1.0;      // delivered / commanded
+  Vec6 torque_limit = Vec6::Constant(1e9);  // N m, the motors' peak torque (saturation)
+  Vec6 coulomb = Vec6::Zero();    // N m
+  Vec6 viscous = Vec6::Zero();    // N m s/rad
+};
+
+struct SensorSpec {
+  double rate = 416;            // Hz, the sensor's own clock
+  double phase = 0.37;          // fraction of a period at which the first set is sampled
+  double force_noise = 0.1;     // N std dev (per force axis, sensor frame)
+  double torque_noise = 0.005;  // N m std dev
+  int resolver_bits = 16;
+};
+
+struct WorldConfig {
+  control::ArmDescription arm;
+  Vec6 q0 = Vec6::Zero();
+  SurfaceSpec surface;
+  ActuatorSpec actuator;
+  SensorSpec sensor;
+  double physics_rate = 3000;   // Hz
+  std::uint64_t seed = 1;
+};
+
+/// What the simulator knows that a controller never sees (for logs, tests and drawing).
+struct GroundTruth {
+  Vec6 q = Vec6::Zero(), qd = Vec6::Zero();
+  Vec6 contact_wrench_task = Vec6::Zero();  // tool on surface, task frame, torque about tool point
+  bool contact = false;
+  Iso3 tool_pose = Iso3::Identity();        // world
+  Vec3 contact_point = Vec3::Zero();        // world, valid while contact
+  std::array<Iso3, control::kJoints> link_pose;  // world <- link frames
+  Iso3 sensor_pose = Iso3::Identity();
+  Vec6 applied_torque = Vec6::Zero();       // N m delivered to the joints (after actuator model)
+};
+
+class World {
+ public:
+  /// Builds the Bullet world. Throws std::runtime_error with a clear message on a bad config.
+  explicit World(const WorldConfig& cfg);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// Advances by one physics step (1 / physics_rate) with these commanded joint torques. The
+  /// actuator model (scale, friction, saturation) is applied here, every step.
+  void step(const Vec6& commanded_torque);
+  double time() const;
+  double dt() const;
+
+  /// Joint angles through the resolvers (quantized), the way the 320 joint controllers report them.
+  Vec6 readJoints() const;
+  /// The newest strain-gauge set sampled by the sensor's own 416 Hz clock (no `drop` here: that is
+  /// the receiving side's job). Returns false while no set has been produced yet.
+  bool latestGauges(control::StrainGaugeSet& out) const;
+  const GroundTruth& truth() const;
+  const WorldConfig& config() const;
+
+  struct Impl;
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace forcelab::physics

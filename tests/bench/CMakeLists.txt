@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(forcelab_bench ${_src})
+target_link_libraries(forcelab_bench PRIVATE forcelab_app_core benchmark::benchmark)
+target_compile_definitions(forcelab_bench PRIVATE FORCELAB_ASSET_DIR="${FORCELAB_ASSET_DIR}")
