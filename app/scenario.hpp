@@ -20,7 +20,7 @@ struct Rates {
 struct ArmConfig {
   std::string model = "assets/arms/ddarm2.urdf";  // as written in the file
   std::string model_path;                         // resolved absolute path
-  control::Vec6 q0 = (control::Vec6() << 0.0, -0.6, 1.5, 0.0, 0.65, 0.0).finished();  // rad
+  control::Vec6 q0 = (control::Vec6() << 0.0, -0.3688, 1.1910, 0.0, 0.7486, 0.0).finished();  // rad: tool 5 cm above the table, pointing down
   std::string sensor_frame = "ft_sensor";
   std::string tool_frame = "tool_tip";
 };
@@ -44,7 +44,7 @@ struct SurfaceConfig {
   double stiffness = 1.0e4;      // N/m
   double damping = 20;           // N s/m
   double friction = 0.3;         // Coulomb coefficient
-  control::Vec3 position = control::Vec3(0.9, 0.0, 0.0);  // m, world: centre of the top face
+  control::Vec3 position = control::Vec3(0.9, 0.0, 0.3);  // m, world: centre of the top face
   control::Vec3 size = control::Vec3(0.8, 0.8, 0.05);     // m, extents (x, y, thickness)
 };
 

@@ -20,7 +20,7 @@ struct SurfaceSpec {
   double stiffness = 1e4;     // N/m
   double damping = 20;        // N s/m
   double friction = 0.3;      // Coulomb coefficient
-  Vec3 position = Vec3(0.9, 0, 0);   // world: centre of the contact face
+  Vec3 position = Vec3(0.9, 0, 0.3);  // world: centre of the contact face
   Vec3 size = Vec3(0.8, 0.8, 0.05);  // extents along the face (u, v) and thickness
 };
 
