@@ -41,6 +41,7 @@ struct CycleState {
   Vec6 xdd_c = Vec6::Zero();            // commanded acceleration (artificial-force feedforward)
   Vec6 q_c = Vec6::Zero(), qd_c = Vec6::Zero(), qdd_c = Vec6::Zero();  // joint-space commands
   bool contact_event = false;           // first cycle of a position->force switch (impact start)
+  Vec6 tau_last = Vec6::Zero();         // joint torques commanded in the previous cycle
   const ArmModel* model = nullptr;
   const Iso3* world_to_task = nullptr;
 };
