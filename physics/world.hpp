@@ -2,6 +2,8 @@
 // Nothing here is visible to a controller except through SensorReadings, as on a real arm.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <random>
 #include <string>
@@ -17,21 +19,21 @@ using control::Vec6;
 
 struct SurfaceSpec {
   enum class Kind { kTable, kWall } kind = Kind::kTable;
-  double stiffness = 1e4;     // N/m
-  double damping = 20;        // N s/m
-  double friction = 0.3;      // Coulomb coefficient
+  double stiffness = 1e4;             // N/m
+  double damping = 20;                // N s/m
+  double friction = 0.3;              // Coulomb coefficient
   Vec3 position = Vec3(0.9, 0, 0.3);  // world: centre of the contact face
-  Vec3 size = Vec3(0.8, 0.8, 0.05);  // extents along the face (u, v) and thickness
+  Vec3 size = Vec3(0.8, 0.8, 0.05);   // extents along the face (u, v) and thickness
 };
 
 /// World <- task frame of a surface: origin at the centre of the contact face, +z into it.
 Iso3 taskFrame(const SurfaceSpec& s);
 
 struct ActuatorSpec {
-  double torque_scale = 1.0;      // delivered / commanded
+  double torque_scale = 1.0;                // delivered / commanded
   Vec6 torque_limit = Vec6::Constant(1e9);  // N m, the motors' peak torque (saturation)
-  Vec6 coulomb = Vec6::Zero();    // N m
-  Vec6 viscous = Vec6::Zero();    // N m s/rad
+  Vec6 coulomb = Vec6::Zero();              // N m
+  Vec6 viscous = Vec6::Zero();              // N m s/rad
 };
 
 struct SensorSpec {
@@ -48,7 +50,7 @@ struct WorldConfig {
   SurfaceSpec surface;
   ActuatorSpec actuator;
   SensorSpec sensor;
-  double physics_rate = 3000;   // Hz
+  double physics_rate = 3000;  // Hz
   std::uint64_t seed = 1;
 };
 
@@ -57,11 +59,15 @@ struct GroundTruth {
   Vec6 q = Vec6::Zero(), qd = Vec6::Zero();
   Vec6 contact_wrench_task = Vec6::Zero();  // tool on surface, task frame, torque about tool point
   bool contact = false;
-  Iso3 tool_pose = Iso3::Identity();        // world
-  Vec3 contact_point = Vec3::Zero();        // world, valid while contact
+  Iso3 tool_pose = Iso3::Identity();             // world
+  Vec3 contact_point = Vec3::Zero();             // world, valid while contact
   std::array<Iso3, control::kJoints> link_pose;  // world <- link frames
   Iso3 sensor_pose = Iso3::Identity();
-  Vec6 applied_torque = Vec6::Zero();       // N m delivered to the joints (after actuator model)
+  Vec6 applied_torque = Vec6::Zero();  // N m delivered to the joints (after actuator model)
+  /// Noise-free wrench of the newest gauge set before noise, bias and unit conversion: what the
+  /// end effector exerts on the sensor (contact + weight - inertia), SI, sensor frame, torque
+  /// about the sensor origin.
+  Vec6 sensor_wrench = Vec6::Zero();
 };
 
 class World {
@@ -85,8 +91,11 @@ class World {
   bool latestGauges(control::StrainGaugeSet& out) const;
   const GroundTruth& truth() const;
   const WorldConfig& config() const;
+  /// The sensor's fixed zero bias (counts per gauge, drawn once from the seed): ground truth only.
+  const control::GaugeVec& gaugeBias() const;
 
   struct Impl;
+
  private:
   std::unique_ptr<Impl> impl_;
 };
