@@ -292,6 +292,7 @@ void World::Impl::build() {
   world->setGravity(btVec(gravity));
   auto& si = world->getSolverInfo();
   si.m_numIterations = 50;
+  si.m_leastSquaresResidualThreshold = 1e-14;
   si.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   si.m_restitution = 0;
 

@@ -224,6 +224,38 @@ TEST(PhysicsWorld, CompliantContactPenetrationIsForceOverStiffness) {
   }
 }
 
+TEST(PhysicsWorld, WallContactIsPositiveAlongTaskZ) {
+  // A wall whose face touches the side of the tool's sphere at q0; the arm pushes +x into it.
+  WorldConfig probe = freeConfig();
+  World p(probe);
+  const double r = probe.arm.tool_collision.size.x();
+  const Vec3 centre = p.truth().sensor_pose * probe.arm.tool_collision.origin.translation();
+  WorldConfig cfg = freeConfig();
+  cfg.surface.kind = SurfaceSpec::Kind::kWall;
+  cfg.surface.position = centre + Vec3(r, 0, 0);
+  cfg.surface.size = Vec3(0.4, 0.4, 0.05);
+  cfg.surface.damping = 200;
+  World w(cfg);
+  Model model(cfg);
+  // The contact is on the sphere's side, (r, 0, r) from the tool point: push with the moment of
+  // that offset too, so the arm is in equilibrium with the wall's reaction alone.
+  Vec6 F = Vec6::Zero();
+  F.head<3>() = Vec3(6.0, 0, 0);
+  F.tail<3>() = Vec3(r, 0, r).cross(Vec3(6.0, 0, 0));
+  for (int k = 0; k < static_cast<int>(2.0 * cfg.physics_rate); ++k)
+    w.step(model.pushTorque(w.truth(), F, 5.0));
+  ASSERT_TRUE(w.truth().contact);
+  // Pushing into the surface is a positive task z force (CONTRACT.md), 6 N at rest (1% for the
+  // residual motion of a settled arm); the contact point lies on the wall face.
+  EXPECT_NEAR(w.truth().contact_wrench_task[2], 6.0, 0.06);
+  EXPECT_NEAR(w.truth().contact_wrench_task.head<2>().norm(), 0.0, 0.06);
+  EXPECT_NEAR(w.truth().contact_point.x(), cfg.surface.position.x(),
+              6.0 / cfg.surface.stiffness + 1e-6);
+  // The sphere sinks F/k into the wall.
+  const Vec3 c = w.truth().sensor_pose * cfg.arm.tool_collision.origin.translation();
+  EXPECT_NEAR(c.x() + r - cfg.surface.position.x(), 6.0 / cfg.surface.stiffness, 1e-5);
+}
+
 TEST(PhysicsWorld, LinksNeverTouchTheTableOnlyTheToolDoes) {
   // A small table whose top lies just above the forearm (link 3) at q0, far from the tool.
   WorldConfig probe = freeConfig();
@@ -376,6 +408,8 @@ TEST(PhysicsWorld, StaticReadingMinusWeightEqualsContactWrench) {
       << "reading " << reading.transpose() << "\nweight " << wsensor.transpose() << "\ncontact "
       << contact.transpose();
   EXPECT_LT(diff.tail<3>().norm(), 2e-4) << diff.transpose();
+  std::printf("[ measured ] reading - weight - contact: |force| %.2e N, |torque| %.2e N m\n",
+              diff.head<3>().norm(), diff.tail<3>().norm());
   EXPECT_NEAR(t.contact_wrench_task[2], 15.0, 0.05);   // and it really is 15 N into the table
   EXPECT_GT(std::abs(t.contact_wrench_task[0]), 1.0);  // with a lateral part held by friction
 }
