@@ -188,8 +188,46 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   sim->log_.reserve(static_cast<size_t>(sim->total_cycles_));
   sim->stats_.cycle_us.reserve(static_cast<size_t>(sim->total_cycles_));
 
-  sim->stack_.start(0.0, sim->world_->readJoints(), nullptr);
+  sim->powerUp();
   return sim;
+}
+
+void Simulation::powerUp() {
+  // The arm powers up on its joint brakes (the plant's hardware, not the controller): the sensor
+  // is zeroed at rest before control starts, as on the real arm. Without this the start-up bias
+  // would include the tool's inertial force while the arm accelerates.
+  constexpr double kBrakeTime = 0.1;  // s
+  const Vec6 kb = (Vec6() << 8000, 8000, 4000, 400, 400, 200).finished();  // N m/rad
+  const Vec6 db = (Vec6() << 200, 200, 100, 5, 5, 2).finished();           // N m s/rad
+  const Vec6 q0 = sc_.arm.q0;
+  control::ArmData d;
+  control::GaugeVec sum = control::GaugeVec::Zero();
+  int n = 0;
+  control::StrainGaugeSet last;
+  const int steps = static_cast<int>(std::lround(kBrakeTime / world_->dt()));
+  for (int k = 0; k < steps; ++k) {
+    const physics::GroundTruth& tr = world_->truth();
+    control::gravity(model_, d, tr.q);
+    world_->step(d.g + kb.cwiseProduct(q0 - tr.q) - db.cwiseProduct(tr.qd));
+    control::StrainGaugeSet g;
+    if (world_->latestGauges(g) && (!any_set_ || g.seq != last_seq_)) {
+      any_set_ = true;
+      last_seq_ = g.seq;
+      stack_.sensor().onSet(g);
+      if (world_->time() > 0.5 * kBrakeTime && stack_.sensor().newest().seq == g.seq) {
+        sum += g.counts;
+        ++n;
+        last = g;
+      }
+    }
+  }
+  world_t0_ = world_->time();
+  if (n > 0) {
+    last.counts = sum / n;
+    stack_.start(0.0, world_->readJoints(), &last);
+  } else {
+    stack_.start(0.0, world_->readJoints(), nullptr);
+  }
 }
 
 Vec6 Simulation::scriptDeflection(double t) const noexcept {
@@ -280,7 +318,7 @@ void Simulation::cycle() noexcept {
   // produces goes to the interrupt handler (which drops one in `drop`).
   ++cycle_index_;
   const double t_next = static_cast<double>(cycle_index_) * dt_;
-  while (world_->time() < t_next - 0.25 * world_->dt()) {
+  while (world_->time() - world_t0_ < t_next - 0.25 * world_->dt()) {
     world_->step(r.tau);
     control::StrainGaugeSet g;
     if (world_->latestGauges(g) && (!any_set_ || g.seq != last_seq_)) {

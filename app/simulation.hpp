@@ -103,6 +103,7 @@ class Simulation {
     int name_index = 0;
   };
   void applyEvent(PreparedEvent& e) noexcept;
+  void powerUp();
   control::Vec6 scriptDeflection(double t) const noexcept;
 
   Scenario sc_;
@@ -117,6 +118,7 @@ class Simulation {
   const LiveDeflections* live_ = nullptr;
   RunLog log_;
   RunStats stats_;
+  double world_t0_ = 0;  // simulator time when control starts (after the power-up on brakes)
   double t_ = 0, dt_ = 0, next_reader_t_ = 0, reader_period_ = 1.0 / 30;
   long cycle_index_ = 0, total_cycles_ = 0;
   std::uint64_t last_seq_ = 0;

@@ -145,8 +145,15 @@ void ControlStack::interpolatorProcess() noexcept {
   // The paper's second joystick process: interpolate the reader's samples, run the hybrid switch,
   // and interpret the deflections as velocity on free axes and force on constrained ones.
   deflection_ = interp_.step();
-  result_.to_force_mask = hybrid_.update(state_.f_m);
-  state_.mode = hybrid_.mode();
+  if (info_ != nullptr && info_->hybrid) {
+    result_.to_force_mask = hybrid_.update(state_.f_m);
+    state_.mode = hybrid_.mode();
+  } else {
+    // Impedance, position and joint-space laws do not use the hybrid selection: every axis is
+    // position-commanded (and the switch starts afresh if a hybrid law comes back).
+    hybrid_.reset();
+    state_.mode = hybrid_.mode();
+  }
   for (int i = 0; i < kAxes; ++i) {
     const bool lin = i < 3;
     if (state_.mode[i] == AxisMode::kForce) {

@@ -17,7 +17,7 @@ Vec6 taskWrenchOf(const CycleState& s, ArmData& d, const Vec6& tau) {
 }
 
 ParamSpec kvSpec() {
-  return {"Kv", "N s/m", "N m s/rad", (Vec6() << 60, 60, 120, 2, 2, 2).finished(), 0, 5000,
+  return {"Kv", "N s/m", "N m s/rad", (Vec6() << 60, 60, 200, 2, 2, 2).finished(), 0, 5000,
           "active damping on force axes and velocity gain on free axes (eq. 1-6, 25); paper used 10 "
           "N s/m on the real arm"};
 }

@@ -36,7 +36,7 @@ std::vector<StrategyInfo> build() {
                &makeT<ProportionalForce>});
   v.push_back({"integral", "2", "Integral force control",
                "f = Kff f_c + Kfi int(f_c - f_m) dt - Kv xdot_m", true, false,
-               {{"Kfi", "1/s", "1/s", all(8.0), 0, 1000,
+               {{"Kfi", "1/s", "1/s", all(6.0), 0, 1000,
                  "integral force gain; stable on a stiff contact while Kv > m_eff Kfi (paper: 22.5 "
                  "with Kv 10 on the real arm's plant)"},
                 kff(), kvSpec(), kpSpec()},
@@ -76,7 +76,7 @@ std::vector<StrategyInfo> build() {
                true, false,
                {{"Kfp", "", "", all(-0.5), -5, 5,
                  "negative proportional gain through the impact (paper: -0.5)"},
-                {"Kfi", "1/s", "1/s", all(8.0), 0, 1000, "integral gain after the transition"},
+                {"Kfi", "1/s", "1/s", all(6.0), 0, 1000, "integral gain after the transition"},
                 kff(),
                 {"t_impact", "s", "s", all(0.15), 0, 10, "negative-gain phase (paper: 0.15 s)"},
                 {"t_transition", "s", "s", all(0.15), 0, 10, "blend into integral (paper: 0.15 s)"},
