@@ -1,0 +1,108 @@
+// The model functions and sgtoft run in the control cycle: they must not touch the heap. This
+// test counts calls into malloc/calloc/realloc made by the calling thread while they run, by
+// interposing glibc's allocator entry points (forwarding to __libc_malloc & co., so the rest of
+// the test program is unaffected). Under sanitizers, which own malloc themselves, it is skipped.
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <random>
+
+#include "common/ddarm_fixture.hpp"
+#include "control/arm_model.hpp"
+#include "control/sgtoft.hpp"
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define FORCELAB_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+#define FORCELAB_COUNT_MALLOC 0
+#endif
+#endif
+#if !defined(FORCELAB_COUNT_MALLOC) && defined(__GLIBC__)
+#define FORCELAB_COUNT_MALLOC 1
+#endif
+#ifndef FORCELAB_COUNT_MALLOC
+#define FORCELAB_COUNT_MALLOC 0
+#endif
+
+#if FORCELAB_COUNT_MALLOC
+namespace {
+// Trivial thread_local in the executable: static TLS, no allocation to reach it.
+thread_local bool g_counting = false;
+thread_local long g_allocations = 0;
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t n) {
+  if (g_counting) ++g_allocations;
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t s) {
+  if (g_counting) ++g_allocations;
+  return __libc_calloc(n, s);
+}
+void* realloc(void* p, std::size_t n) {
+  if (g_counting) ++g_allocations;
+  return __libc_realloc(p, n);
+}
+}
+#endif
+
+namespace forcelab::control {
+namespace {
+
+TEST(ModelNoAlloc, ControlCycleFunctionsNeverAllocate) {
+#if !FORCELAB_COUNT_MALLOC
+  GTEST_SKIP() << "allocation counting needs glibc without sanitizers";
+#else
+  const ArmModel m = buildModel(testing::ddArmDescription());
+  ArmData d;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  const GaugeVec bias = GaugeVec::Constant(3.0);
+  StrainGaugeSet s;
+  // Warm up function-local statics (the calibration matrix) outside the counted region.
+  (void)sgtoft(s, bias, m, d.sensor_pose, Iso3::Identity());
+
+  // The counter itself must work: a heap allocation inside the region is seen.
+  g_allocations = 0;
+  g_counting = true;
+  void* volatile p = std::malloc(16);
+  g_counting = false;
+  std::free(p);
+  ASSERT_EQ(g_allocations, 1);
+
+  Vec6 sink = Vec6::Zero();
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < 20; ++k) {
+    Vec6 q, qd, qdd;
+    for (int i = 0; i < kJoints; ++i) {
+      q[i] = u(rng);
+      qd[i] = u(rng);
+      qdd[i] = u(rng);
+    }
+    if (k == 0) q[4] = 0.0;  // the singular branch (damped least squares) too
+    fkj(m, d, q);
+    (void)fkjij(m, d, q);
+    rnea(m, d, q, qd, qdd, true);
+    gravity(m, d, q);
+    massMatrix(m, d, q);
+    cartesianInertia(d);
+    jdotQdot(m, d, q, qd);
+    s.counts = GaugeVec::Constant(static_cast<double>(k));
+    sink += sgtoft(s, bias, m, d.sensor_pose, d.tool_pose);
+    sink.head<kGauges - 2>() += zeroBias(s, m, d.sensor_pose).head<kGauges - 2>();
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations, 0);
+  EXPECT_TRUE(sink.allFinite());
+#endif
+}
+
+}  // namespace
+}  // namespace forcelab::control
