@@ -1,0 +1,141 @@
+// Helpers for tests that run the real forcelab program: write a scenario, run it, read its outputs.
+// The test programs get FORCELAB_BIN, FORCELAB_ASSETS and FORCELAB_SOURCE from CTest.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace forcelab::testing {
+
+inline std::string env(const char* name, const char* fallback = "") {
+  const char* v = std::getenv(name);
+  return v ? v : fallback;
+}
+inline std::string forcelabBin() { return env("FORCELAB_BIN", "build/bin/forcelab"); }
+inline std::string assetDir() { return env("FORCELAB_ASSETS", "assets"); }
+inline std::string sourceDir() { return env("FORCELAB_SOURCE", "."); }
+
+/// A fresh temporary folder, removed at destruction.
+struct TempDir {
+  std::filesystem::path path;
+  explicit TempDir(const std::string& tag = "forcelab") {
+    std::string tmpl = (std::filesystem::temp_directory_path() / (tag + "-XXXXXX")).string();
+    char* p = mkdtemp(tmpl.data());
+    path = p ? p : tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+inline void writeText(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+inline std::string readText(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+struct RunResult {
+  int status = -1;      // exit status; -1 if killed by a signal
+  int signal = 0;
+  std::string err;      // stderr
+  std::string out;      // stdout
+};
+
+/// Runs forcelab with `args` (already shell-quoted as needed).
+inline RunResult runForcelab(const std::string& args, const std::string& env_prefix = "") {
+  TempDir io("forcelab-io");
+  const std::string cmd = env_prefix + " '" + forcelabBin() + "' " + args + " >'" +
+                          io.file("out") + "' 2>'" + io.file("err") + "'";
+  const int rc = std::system(cmd.c_str());
+  RunResult r;
+  if (WIFEXITED(rc)) {
+    r.status = WEXITSTATUS(rc);
+  } else if (WIFSIGNALED(rc)) {
+    r.signal = WTERMSIG(rc);
+  }
+  r.out = readText(io.file("out"));
+  r.err = readText(io.file("err"));
+  return r;
+}
+
+/// log.csv as columns by name.
+struct Log {
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<double>> col;
+  std::vector<std::string> controller;  // the text column
+  size_t rows = 0;
+  const std::vector<double>& operator[](const std::string& n) const { return col.at(n); }
+};
+
+inline Log readLog(const std::string& path) {
+  Log log;
+  std::ifstream f(path);
+  std::string line;
+  if (!std::getline(f, line)) return log;
+  {
+    std::stringstream ss(line);
+    std::string n;
+    while (std::getline(ss, n, ',')) log.names.push_back(n);
+  }
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::string v;
+    for (size_t i = 0; i < log.names.size() && std::getline(ss, v, ','); ++i) {
+      if (log.names[i] == "controller") {
+        log.controller.push_back(v);
+      } else if (log.names[i] != "safety") {
+        log.col[log.names[i]].push_back(v.empty() ? 0.0 : std::strtod(v.c_str(), nullptr));
+      }
+    }
+    ++log.rows;
+  }
+  return log;
+}
+
+inline nlohmann::json readSummary(const std::string& path) {
+  return nlohmann::json::parse(readText(path), nullptr, false);
+}
+
+/// A scenario in a few lines: the arm line (absolute URDF path, start pose above the table) plus
+/// `body`; every other key takes its documented default.
+inline std::string scenarioText(const std::string& body) {
+  return "arm: {model: " + assetDir() + "/arms/ddarm2.urdf, q0: [0.0, -0.3688, 1.1910, 0.0, 0.7486, 0.0]}\n" +
+         body;
+}
+
+/// Writes a scenario into dir and runs it headless; the outputs land in dir/out.
+struct ScenarioRun {
+  RunResult result;
+  Log log;
+  nlohmann::json summary;
+};
+
+inline ScenarioRun runScenario(const TempDir& dir, const std::string& yaml,
+                               const std::string& extra_args = "") {
+  const std::string sc = dir.file("scenario.yaml");
+  writeText(sc, yaml);
+  ScenarioRun r;
+  r.result = runForcelab("--headless --scenario '" + sc + "' --out '" + dir.file("out") + "' " +
+                         extra_args);
+  if (std::filesystem::exists(dir.file("out/log.csv"))) r.log = readLog(dir.file("out/log.csv"));
+  if (std::filesystem::exists(dir.file("out/summary.json")))
+    r.summary = readSummary(dir.file("out/summary.json"));
+  return r;
+}
+
+}  // namespace forcelab::testing
