@@ -16,14 +16,18 @@ using control::Vec6;
 
 struct Snapshot {
   double t = 0;
-  std::array<Iso3, control::kJoints> link_pose;   // world <- link i
-  Iso3 sensor_pose = Iso3::Identity();            // world <- sensor frame
-  Iso3 tool_pose = Iso3::Identity();              // world <- tool point
-  Iso3 world_to_task = Iso3::Identity();          // world <- task frame (surface)
-  Vec6 f_m = Vec6::Zero(), f_c = Vec6::Zero();    // task frame, exerted on the environment
+  std::array<Iso3, control::kJoints> link_pose = [] {  // world <- link i
+    std::array<Iso3, control::kJoints> a;
+    a.fill(Iso3::Identity());
+    return a;
+  }();
+  Iso3 sensor_pose = Iso3::Identity();          // world <- sensor frame
+  Iso3 tool_pose = Iso3::Identity();            // world <- tool point
+  Iso3 world_to_task = Iso3::Identity();        // world <- task frame (surface)
+  Vec6 f_m = Vec6::Zero(), f_c = Vec6::Zero();  // task frame, exerted on the environment
   Vec6 true_force = Vec6::Zero();
   bool contact = false;
-  Vec3 contact_point = Vec3::Zero();              // world
+  Vec3 contact_point = Vec3::Zero();  // world
   std::array<control::AxisMode, control::kAxes> mode{};
   std::string controller;
   bool safety_stop = false;
@@ -32,7 +36,7 @@ struct Snapshot {
 /// The static scene: arm shapes and surface geometry (set once per scenario).
 struct Scene {
   const control::ArmDescription* arm = nullptr;
-  Iso3 surface_pose = Iso3::Identity();   // world <- surface box centre
+  Iso3 surface_pose = Iso3::Identity();      // world <- surface box centre
   Vec3 surface_size = Vec3(0.8, 0.8, 0.05);  // full extents of the box in its own frame
   std::array<float, 4> surface_rgba = {0.55f, 0.45f, 0.35f, 1.0f};
 };

@@ -1,0 +1,82 @@
+#include "ui/frame_renderer.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace forcelab::ui {
+
+FrameRenderer::~FrameRenderer() { shutdown(); }
+
+bool FrameRenderer::init(const GetProcAddressFn& get, std::string& err) {
+  shutdown();
+  if (!gl_.load(get, err)) return false;
+  IMGUI_CHECKVERSION();
+  ImGuiContext* prev = ImGui::GetCurrentContext();
+  ctx_ = ImGui::CreateContext();
+  ImGui::SetCurrentContext(ctx_);
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.LogFilename = nullptr;
+  ImGui::StyleColorsDark();
+  ImGuiStyle& st = ImGui::GetStyle();
+  st.WindowRounding = 0;
+  st.WindowBorderSize = 0;
+  st.Colors[ImGuiCol_WindowBg].w = 0.96f;
+  if (!scene_.init(gl_, err) || !imgui_.init(gl_, err)) {
+    shutdown();
+    if (prev) ImGui::SetCurrentContext(prev);
+    return false;
+  }
+  return true;
+}
+
+void FrameRenderer::shutdown() {
+  if (ctx_) {
+    ImGui::SetCurrentContext(ctx_);
+    imgui_.shutdown();
+  }
+  scene_.shutdown();
+  if (ctx_) {
+    ImGui::DestroyContext(ctx_);
+    ctx_ = nullptr;
+  }
+}
+
+void FrameRenderer::makeCurrent() const {
+  if (ctx_) ImGui::SetCurrentContext(ctx_);
+}
+
+FrameLayout FrameRenderer::draw(const Scene& scene, const Snapshot& snap, UiModel& model,
+                                UiRequests& req, int fb_w, int fb_h) {
+  makeCurrent();
+  ImGuiIO& io = ImGui::GetIO();
+  if (io.DisplaySize.x <= 0 || io.DisplaySize.y <= 0) {
+    io.DisplaySize = ImVec2(static_cast<float>(fb_w), static_cast<float>(fb_h));
+  }
+  if (!(io.DeltaTime > 0)) io.DeltaTime = 1.0f / 60.0f;
+  const FrameLayout layout =
+      computeLayout(static_cast<int>(io.DisplaySize.x), static_cast<int>(io.DisplaySize.y));
+  ImGui::NewFrame();
+  drawPanels(model, layout, req);
+  ImGui::Render();
+
+  // Display coordinates -> framebuffer pixels (high-DPI windows have fb larger than display).
+  const double sx = fb_w / std::max(1.0, static_cast<double>(io.DisplaySize.x));
+  const double sy = fb_h / std::max(1.0, static_cast<double>(io.DisplaySize.y));
+  gl_.Viewport(0, 0, fb_w, fb_h);
+  gl_.Disable(GL_SCISSOR_TEST);
+  gl_.ClearColor(0.1f, 0.1f, 0.12f, 1.0f);
+  gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  Viewport vp;
+  vp.x = static_cast<int>(std::lround(layout.view_x * sx));
+  vp.y = static_cast<int>(std::lround(layout.view_y * sy));
+  vp.w = std::max(1, static_cast<int>(std::lround(layout.view_w * sx)));
+  vp.h = std::max(1, static_cast<int>(std::lround(layout.view_h * sy)));
+  scene_.render(scene, snap, vp, fb_w, fb_h);
+  imgui_.render(ImGui::GetDrawData(), fb_w, fb_h);
+  return layout;
+}
+
+}  // namespace forcelab::ui

@@ -1,0 +1,50 @@
+// One frame of the app: the 3-D view plus the ImGui panels, drawn through forcelab's own GL table.
+// The SDL window and the OSMesa offscreen path both draw through this class: one rendering path.
+#pragma once
+
+#include <string>
+
+#include "ui/gl.hpp"
+#include "ui/imgui_renderer.hpp"
+#include "ui/panels.hpp"
+#include "ui/scene_renderer.hpp"
+#include "ui/snapshot.hpp"
+
+struct ImGuiContext;
+
+namespace forcelab::ui {
+
+class FrameRenderer {
+ public:
+  FrameRenderer() = default;
+  FrameRenderer(const FrameRenderer&) = delete;
+  FrameRenderer& operator=(const FrameRenderer&) = delete;
+  ~FrameRenderer();
+
+  /// Loads the GL table through `get` (the context must be current), creates this renderer's own
+  /// ImGui context (no imgui.ini is read or written) and the GL objects.
+  bool init(const GetProcAddressFn& get, std::string& err);
+  void shutdown();
+
+  /// Makes this renderer's ImGui context current (call before feeding ImGui platform input).
+  void makeCurrent() const;
+  ImGuiContext* imguiContext() const { return ctx_; }
+
+  /// One frame: ImGui::NewFrame (the platform side must have set DisplaySize, DeltaTime and input
+  /// first), panels, ImGui::Render, then the 3-D view and the panels into the bound framebuffer of
+  /// fb_w x fb_h pixels. Returns the layout used (in ImGui display coordinates).
+  FrameLayout draw(const Scene& scene, const Snapshot& snap, UiModel& model, UiRequests& req,
+                   int fb_w, int fb_h);
+
+  const GlApi& gl() const { return gl_; }
+  SceneRenderer& scene() { return scene_; }
+  const SceneRenderer& scene() const { return scene_; }
+
+ private:
+  GlApi gl_;
+  ImGuiContext* ctx_ = nullptr;
+  SceneRenderer scene_;
+  ImGuiRenderer imgui_;
+};
+
+}  // namespace forcelab::ui

@@ -1,0 +1,363 @@
+#include "ui/panels.hpp"
+
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace forcelab::ui {
+
+namespace {
+
+constexpr const char* kAxisNames[control::kAxes] = {"x", "y", "z", "rx", "ry", "rz"};
+const ImVec4 kForceCol(1.0f, 0.55f, 0.25f, 1.0f), kPosCol(0.45f, 0.75f, 1.0f, 1.0f),
+    kDim(0.6f, 0.6f, 0.65f, 1.0f), kBad(1.0f, 0.35f, 0.3f, 1.0f);
+
+const StrategyEntry* findEntry(const UiModel& m, const std::string& type) {
+  for (const auto& e : m.strategies) {
+    if (e.type == type) return &e;
+  }
+  return nullptr;
+}
+
+struct SeriesSource {
+  const SampleRing* ring;
+  int axis;
+  control::Vec6 TelemetrySample::*field;
+};
+double sampleTime(const void* u, int i) {
+  return (*static_cast<const SeriesSource*>(u)->ring)[i].t;
+}
+double sampleValue(const void* u, int i) {
+  const auto* s = static_cast<const SeriesSource*>(u);
+  return ((*s->ring)[i].*(s->field))[s->axis];
+}
+
+}  // namespace
+
+FrameLayout computeLayout(int width, int height) {
+  FrameLayout l;
+  const float w = static_cast<float>(std::max(width, 64)),
+              h = static_cast<float>(std::max(height, 64));
+  const float col = std::clamp(w * 0.28f, 260.f, 400.f);
+  const float plot_h = std::clamp(h * 0.34f, 150.f, 340.f);
+  l.control_pos = ImVec2(0, 0);
+  l.control_size = ImVec2(col, h);
+  l.plot_pos = ImVec2(col, h - plot_h);
+  l.plot_size = ImVec2(w - col, plot_h);
+  l.view_x = static_cast<int>(col);
+  l.view_y = 0;
+  l.view_w = std::max(1, static_cast<int>(w - col));
+  l.view_h = std::max(1, static_cast<int>(h - plot_h));
+  return l;
+}
+
+void strategyPanel(UiModel& m, UiRequests& req) {
+  if (m.strategies.empty()) {
+    ImGui::TextColored(kDim, "no strategies registered");
+    return;
+  }
+  if (ImGui::BeginTable("strategies", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
+    ImGui::TableSetupColumn("eq.", ImGuiTableColumnFlags_WidthFixed, ImGui::GetFontSize() * 3.2f);
+    ImGui::TableSetupColumn("strategy", ImGuiTableColumnFlags_WidthStretch);
+    for (const auto& e : m.strategies) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextColored(kDim, "(%s)", e.equation.c_str());
+      ImGui::TableNextColumn();
+      const bool active = e.type == m.active;
+      if (ImGui::Selectable(e.type.c_str(), active, ImGuiSelectableFlags_SpanAllColumns) &&
+          !active) {
+        req.switch_strategy = e.type;
+      }
+      if (ImGui::IsItemHovered()) {
+        ImGui::BeginTooltip();
+        ImGui::TextUnformatted(e.title.c_str());
+        ImGui::TextColored(kDim, "%s", e.law.c_str());
+        ImGui::EndTooltip();
+      }
+    }
+    ImGui::EndTable();
+  }
+  if (const StrategyEntry* e = findEntry(m, m.active)) {
+    ImGui::TextWrapped("%s (eq. %s)", e->title.c_str(), e->equation.c_str());
+    ImGui::PushStyleColor(ImGuiCol_Text, kDim);
+    ImGui::TextWrapped("%s", e->law.c_str());
+    ImGui::PopStyleColor();
+  }
+}
+
+void gainsPanel(UiModel& m, UiRequests& req) {
+  const StrategyEntry* e = findEntry(m, m.active);
+  if (!e) {
+    ImGui::TextColored(kDim, "no active strategy");
+    return;
+  }
+  const int n = std::min(static_cast<int>(e->params.size()), m.gains.n);
+  if (n == 0) ImGui::TextColored(kDim, "%s has no parameters", e->type.c_str());
+  const char* const* names = kAxisNames;
+  static constexpr const char* kJointNames[control::kAxes] = {"q1", "q2", "q3", "q4", "q5", "q6"};
+  if (e->joint_space) names = kJointNames;
+  for (int k = 0; k < n; ++k) {
+    const control::ParamSpec& p = e->params[static_cast<size_t>(k)];
+    control::Vec6& v = m.gains.v[static_cast<size_t>(k)];
+    ImGui::PushID(k);
+    const std::string pname(p.name), unit(p.unit), rot(p.rot_unit);
+    const bool uniform = (v.array() == v[0]).all();
+    const double lo = p.min, hi = p.max;
+    const double speed =
+        std::max({std::abs(v[0]) * 0.005, std::abs(p.def[0]) * 0.005, (hi - lo) * 1e-6, 1e-6});
+    const std::string label =
+        pname + " [" + unit + (rot.empty() || rot == unit ? "" : ", " + rot) + "]";
+    bool changed = false;
+    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.55f);
+    double all = v[0];
+    if (ImGui::DragScalar(label.c_str(), ImGuiDataType_Double, &all, static_cast<float>(speed), &lo,
+                          &hi, uniform ? "%.4g" : "%.4g (axis 1)", ImGuiSliderFlags_AlwaysClamp)) {
+      v.setConstant(all);
+      changed = true;
+    }
+    if (ImGui::IsItemHovered()) {
+      ImGui::BeginTooltip();
+      ImGui::TextUnformatted(std::string(p.doc).c_str());
+      ImGui::Text("range [%g, %g] %s; default %g", lo, hi, unit.c_str(), p.def[0]);
+      ImGui::EndTooltip();
+    }
+    ImGui::SameLine();
+    if (ImGui::TreeNode("##axes", "%s", uniform ? "per axis" : "per axis*")) {
+      for (int a = 0; a < control::kAxes; ++a) {
+        ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.5f);
+        const std::string al =
+            std::string(names[a]) + " [" + (a < 3 || rot.empty() ? unit : rot) + "]";
+        changed |=
+            ImGui::DragScalar(al.c_str(), ImGuiDataType_Double, &v[a], static_cast<float>(speed),
+                              &lo, &hi, "%.4g", ImGuiSliderFlags_AlwaysClamp);
+      }
+      if (ImGui::SmallButton("default")) {
+        v = p.def;
+        changed = true;
+      }
+      ImGui::TreePop();
+    }
+    if (changed) {
+      v = v.cwiseMax(lo).cwiseMin(hi);
+      auto it = std::find_if(req.gains.begin(), req.gains.end(),
+                             [&](const GainChange& g) { return g.name == pname; });
+      if (it != req.gains.end()) {
+        it->value = v;
+      } else {
+        req.gains.push_back({pname, v});
+      }
+    }
+    ImGui::PopID();
+  }
+}
+
+void hybridPanel(UiModel& m, UiRequests& req) {
+  if (ImGui::BeginTable("hybrid", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {
+    ImGui::TableSetupColumn("axis");
+    ImGui::TableSetupColumn("configured");
+    ImGui::TableSetupColumn("SHybrid");
+    ImGui::TableSetupColumn("MezForc");
+    ImGui::TableHeadersRow();
+    for (int a = 0; a < control::kAxes; ++a) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(kAxisNames[a]);
+      ImGui::TableNextColumn();
+      ImGui::TextColored(kDim, "%s", m.force_axes[static_cast<size_t>(a)] ? "force" : "position");
+      ImGui::TableNextColumn();
+      const bool f = m.mode[static_cast<size_t>(a)] == control::AxisMode::kForce;
+      ImGui::TextColored(f ? kForceCol : kPosCol, "%s", f ? "1 force" : "0 position");
+      ImGui::TableNextColumn();
+      ImGui::Text("%+.2f %s", m.f_m[a], a < 3 ? "N" : "N m");
+    }
+    ImGui::EndTable();
+  }
+  ImGui::TextColored(m.contact ? kForceCol : kDim, "%s", m.contact ? "in contact" : "free");
+  double th[2] = {m.to_force, m.from_force};
+  const double zero = 0, big = 1000;
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.55f);
+  if (ImGui::DragScalarN("to / from force [N]", ImGuiDataType_Double, th, 2, 0.05f, &zero, &big,
+                         "%.2f", ImGuiSliderFlags_AlwaysClamp)) {
+    m.to_force = th[0];
+    m.from_force = th[1];
+    req.set_thresholds = std::array<double, 2>{th[0], th[1]};
+  }
+  if (ImGui::IsItemHovered()) {
+    ImGui::SetTooltip("switch a force axis to force control above 'to', back below 'from'");
+  }
+  if (ImGui::Checkbox("bidirectional switching", &m.bidirectional)) {
+    req.set_bidirectional = m.bidirectional;
+  }
+  if (ImGui::Button("zero sensor")) req.zero_sensor = true;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("re-bias the force sensor at the present reading");
+}
+
+void runPanel(UiModel& m, UiRequests& req) {
+  RunStatus& r = m.run;
+  const float frac =
+      r.duration > 0 ? static_cast<float>(std::clamp(r.t / r.duration, 0.0, 1.0)) : 0.f;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "t = %.3f / %.1f s", r.t, r.duration);
+  ImGui::ProgressBar(frac, ImVec2(-1, 0), buf);
+  if (ImGui::Button(r.paused ? "resume" : "pause")) req.set_paused = !r.paused;
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!r.paused);
+  if (ImGui::Button("step")) req.single_step = true;
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("reset")) req.reset = true;
+  ImGui::SameLine();
+  bool rec = r.recording;
+  if (ImGui::Checkbox("record", &rec)) req.set_recording = rec;
+  ImGui::SameLine();
+  ImGui::TextColored(kDim, "%llu rows", static_cast<unsigned long long>(r.log_rows));
+
+  if (m.scenario_edit.empty() && !r.scenario_path.empty()) m.scenario_edit = r.scenario_path;
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.7f);
+  ImGui::InputText("##scenario", &m.scenario_edit);
+  ImGui::SameLine();
+  if (ImGui::Button("load") && !m.scenario_edit.empty()) req.load_scenario = m.scenario_edit;
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.7f);
+  ImGui::InputText("##export", &m.export_edit);
+  ImGui::SameLine();
+  if (ImGui::Button("export CSV") && !m.export_edit.empty()) req.export_log = m.export_edit;
+  if (ImGui::Button("reset view (R)")) req.reset_view = true;
+  if (r.safety_stop) ImGui::TextColored(kBad, "SAFETY STOP: %s", r.safety_reason.c_str());
+  if (!r.message.empty()) ImGui::TextWrapped("%s", r.message.c_str());
+}
+
+void inputPanel(const UiModel& m) {
+  const InputStatus& in = m.input;
+  ImGui::TextColored(in.connected ? kPosCol : kDim, "%s",
+                     in.connected ? "gamepad connected" : "no gamepad");
+  ImGui::SameLine();
+  ImGui::TextColored(kDim, "source: %s", in.source.c_str());
+  if (!in.name.empty()) ImGui::TextUnformatted(in.name.c_str());
+  for (int a = 0; a < control::kAxes; ++a) {
+    const double d = std::clamp(in.deflection[static_cast<size_t>(a)], -1.0, 1.0);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%s %+.2f", kAxisNames[a], d);
+    ImGui::ProgressBar(static_cast<float>((d + 1) / 2), ImVec2(-1, ImGui::GetFontSize() * 1.1f),
+                       buf);
+  }
+  for (const auto& line : in.mapping) ImGui::BulletText("%s", line.c_str());
+}
+
+void timingPanel(const UiModel& m) {
+  if (ImGui::BeginTable("timing", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {
+    ImGui::TableSetupColumn("routine");
+    ImGui::TableSetupColumn("mean us");
+    ImGui::TableSetupColumn("p99 us");
+    ImGui::TableSetupColumn("max us");
+    ImGui::TableHeadersRow();
+    for (const auto& r : m.timing) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(r.routine.c_str());
+      ImGui::TableNextColumn();
+      ImGui::Text("%.1f", r.mean_us);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.1f", r.p99_us);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.1f", r.max_us);
+    }
+    ImGui::EndTable();
+  }
+  const double load = m.cycle_period_us > 0 ? m.cycle_mean_us / m.cycle_period_us : 0;
+  ImGui::Text("cycle %.1f us of %.1f us (%.0f%%)", m.cycle_mean_us, m.cycle_period_us, 100 * load);
+  ImGui::Text("jitter p50 %.1f  p99 %.1f  max %.1f us", m.jitter_p50_us, m.jitter_p99_us,
+              m.jitter_max_us);
+  ImGui::TextColored(m.overruns ? kBad : ImGui::GetStyleColorVec4(ImGuiCol_Text),
+                     "overruns %llu of %llu cycles", static_cast<unsigned long long>(m.overruns),
+                     static_cast<unsigned long long>(m.cycles));
+  ImGui::Text("real-time factor %.2f", m.realtime_factor);
+}
+
+void plotsPanel(UiModel& m) {
+  m.plot_axis = std::clamp(m.plot_axis, 0, control::kAxes - 1);
+  ImGui::SetNextItemWidth(ImGui::GetFontSize() * 4);
+  ImGui::Combo("axis", &m.plot_axis, kAxisNames, control::kAxes);
+  ImGui::SameLine();
+  PlotState& master = m.force_plot;
+  const double t_last = m.history.empty() ? 0.0 : m.history.back().t;
+  if (ImGui::Checkbox("pause", &master.paused) && master.paused) master.paused_end = t_last;
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(ImGui::GetFontSize() * 8);
+  float w = static_cast<float>(master.window_s);
+  if (ImGui::SliderFloat("window", &w, 0.5f, 60.f, "%.1f s", ImGuiSliderFlags_Logarithmic)) {
+    master.window_s = std::clamp(static_cast<double>(w), 0.1, 600.0);
+  }
+  for (PlotState* s : {&m.fdot_plot, &m.motion_plot}) {
+    s->paused = master.paused;
+    s->paused_end = master.paused_end;
+    s->window_s = master.window_s;
+  }
+  ImGui::SameLine();
+  ImGui::TextColored(kDim, "%d samples", m.history.size());
+
+  const int ax = m.plot_axis;
+  const bool rot = ax >= 3;
+  const SeriesSource ref{&m.history, ax, &TelemetrySample::ref_force},
+      mez{&m.history, ax, &TelemetrySample::mez_force},
+      filt{&m.history, ax, &TelemetrySample::filter_force},
+      fdot{&m.history, ax, &TelemetrySample::fdot}, vel{&m.history, ax, &TelemetrySample::mez_xvel},
+      pos{&m.history, ax, &TelemetrySample::mez_p};
+  const int n = m.history.size();
+  auto series = [n](const char* name, ImU32 c, const SeriesSource& s) {
+    PlotSeries p;
+    p.name = name;
+    p.color = c;
+    p.count = n;
+    p.user = &s;
+    p.time = sampleTime;
+    p.value = sampleValue;
+    return p;
+  };
+  const PlotSeries forces[] = {series("RefForc", kColRefForc, ref),
+                               series("MezForc", kColMezForc, mez),
+                               series("Filter_Forc", kColFilterForc, filt)};
+  const PlotSeries fd[] = {series("Fdot", kColFdot, fdot)};
+  const PlotSeries motion[] = {series("MezXVel", kColMezXVel, vel), series("MezP", kColMezP, pos)};
+
+  const float avail = ImGui::GetContentRegionAvail().x;
+  const float spacing = ImGui::GetStyle().ItemSpacing.x;
+  const float wf = (avail - 2 * spacing) * 0.42f, wd = (avail - 2 * spacing) * 0.25f,
+              wm = avail - 2 * spacing - wf - wd;
+  const float h = ImGui::GetContentRegionAvail().y;
+  m.last_force_plot =
+      scrollPlot("force", forces, m.force_plot, ImVec2(wf, h), rot ? "N m" : "N", false);
+  ImGui::SameLine();
+  m.last_fdot_plot =
+      scrollPlot("fdot", fd, m.fdot_plot, ImVec2(wd, h), rot ? "N m/s" : "N/s", false);
+  ImGui::SameLine();
+  m.last_motion_plot = scrollPlot("motion", motion, m.motion_plot, ImVec2(wm, h),
+                                  rot ? "rad, rad/s" : "m, m/s", false);
+}
+
+void drawPanels(UiModel& m, const FrameLayout& l, UiRequests& req) {
+  const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                 ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings;
+  ImGui::SetNextWindowPos(l.control_pos, ImGuiCond_Always);
+  ImGui::SetNextWindowSize(l.control_size, ImGuiCond_Always);
+  if (ImGui::Begin("forcelab", nullptr, fixed)) {
+    auto header = [](const char* name) {
+      return ImGui::CollapsingHeader(name, ImGuiTreeNodeFlags_DefaultOpen);
+    };
+    if (header("Strategy")) strategyPanel(m, req);
+    if (header("Gains")) gainsPanel(m, req);
+    if (header("Hybrid")) hybridPanel(m, req);
+    if (header("Run")) runPanel(m, req);
+    if (header("Timing")) timingPanel(m);
+    if (header("Input")) inputPanel(m);
+  }
+  ImGui::End();
+  ImGui::SetNextWindowPos(l.plot_pos, ImGuiCond_Always);
+  ImGui::SetNextWindowSize(l.plot_size, ImGuiCond_Always);
+  if (ImGui::Begin("Plots", nullptr, fixed)) plotsPanel(m);
+  ImGui::End();
+}
+
+}  // namespace forcelab::ui

@@ -1,0 +1,238 @@
+#include "ui/plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace forcelab::ui {
+
+double niceStep(double range, int max_ticks) {
+  if (!(range > 0) || !std::isfinite(range)) return 1.0;
+  const double raw = range / std::max(max_ticks, 1);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * mag >= raw) return m * mag;
+  }
+  return 10 * mag;
+}
+
+namespace {
+
+/// First index with time >= t (series times are non-decreasing).
+int lowerBound(const PlotSeries& s, double t) {
+  int lo = 0, hi = s.count;
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    if (s.time(s.user, mid) < t) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  return lo;
+}
+
+bool usable(const PlotSeries& s) { return s.count > 0 && s.time && s.value; }
+
+void formatTick(char* buf, size_t n, double v, double step) {
+  const int decimals = step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
+  std::snprintf(buf, n, "%.*f", std::clamp(decimals, 0, 6), std::abs(v) < step * 1e-6 ? 0.0 : v);
+}
+
+}  // namespace
+
+PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotState& st, ImVec2 size,
+                     const char* y_label, bool toolbar) {
+  PlotFrame out;
+  ImGui::PushID(id);
+  // Latest time over all series.
+  double t_last = -std::numeric_limits<double>::infinity();
+  for (const auto& s : series) {
+    if (usable(s)) t_last = std::max(t_last, s.time(s.user, s.count - 1));
+  }
+  if (!std::isfinite(t_last)) t_last = 0;
+
+  if (toolbar) {
+    if (ImGui::Checkbox("pause", &st.paused) && st.paused) st.paused_end = t_last;
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(110);
+    float w = static_cast<float>(st.window_s);
+    if (ImGui::SliderFloat("window", &w, 0.5f, 60.f, "%.1f s", ImGuiSliderFlags_Logarithmic)) {
+      st.window_s = std::clamp(static_cast<double>(w), 0.1, 600.0);
+    }
+    ImGui::SameLine();
+    ImGui::Checkbox("auto y", &st.auto_y);
+  }
+  const double t1 = st.paused ? st.paused_end : t_last;
+  const double t0 = t1 - st.window_s;
+
+  ImVec2 avail = ImGui::GetContentRegionAvail();
+  if (size.x <= 0) size.x = std::max(avail.x + size.x, 50.f);
+  if (size.y <= 0) size.y = std::max(avail.y + size.y, 50.f);
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("##plot", size);
+  const bool hovered = ImGui::IsItemHovered();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+
+  const float font = ImGui::GetFontSize();
+  const float left = font * 4.0f, bottom = font * 1.6f, top = font * 0.4f, right = font * 0.6f;
+  const ImVec2 a(origin.x + left, origin.y + top);
+  const ImVec2 b(origin.x + size.x - right, origin.y + size.y - bottom);
+  out.min = a;
+  out.max = b;
+  out.t0 = t0;
+  out.t1 = t1;
+  if (b.x - a.x < 10 || b.y - a.y < 10) {
+    ImGui::PopID();
+    return out;
+  }
+
+  // Y range over the visible samples.
+  double y0 = st.y_min, y1 = st.y_max;
+  if (st.auto_y) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& s : series) {
+      if (!usable(s) || !s.visible) continue;
+      for (int i = std::max(lowerBound(s, t0) - 1, 0); i < s.count; ++i) {
+        const double v = s.value(s.user, i);
+        if (!std::isfinite(v)) continue;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    }
+    if (!std::isfinite(lo)) {
+      lo = -1;
+      hi = 1;
+    }
+    const double pad = std::max((hi - lo) * 0.08, 1e-3);
+    y0 = lo - pad;
+    y1 = hi + pad;
+    st.y_min = y0;
+    st.y_max = y1;
+  }
+  if (!(y1 > y0)) y1 = y0 + 1;
+  out.y0 = y0;
+  out.y1 = y1;
+  auto X = [&](double t) { return static_cast<float>(a.x + (t - t0) / (t1 - t0) * (b.x - a.x)); };
+  auto Y = [&](double v) { return static_cast<float>(b.y - (v - y0) / (y1 - y0) * (b.y - a.y)); };
+
+  const ImU32 bg = IM_COL32(22, 24, 28, 255), grid = IM_COL32(70, 74, 84, 255),
+              axis = IM_COL32(160, 164, 175, 255), text = IM_COL32(200, 204, 214, 255);
+  dl->AddRectFilled(a, b, bg);
+  char buf[32];
+  // Y ticks.
+  const double ys = niceStep(y1 - y0, std::max(2, static_cast<int>((b.y - a.y) / (font * 2.2f))));
+  for (double v = std::ceil(y0 / ys) * ys; v <= y1 + 1e-12; v += ys) {
+    const float y = Y(v);
+    dl->AddLine(ImVec2(a.x, y), ImVec2(b.x, y), grid);
+    formatTick(buf, sizeof buf, v, ys);
+    const ImVec2 ts = ImGui::CalcTextSize(buf);
+    dl->AddText(ImVec2(a.x - ts.x - 4, y - ts.y * 0.5f), text, buf);
+  }
+  // Time ticks.
+  const double xs = niceStep(t1 - t0, std::max(2, static_cast<int>((b.x - a.x) / (font * 5))));
+  for (double t = std::ceil(t0 / xs) * xs; t <= t1 + 1e-12; t += xs) {
+    const float x = X(t);
+    dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), grid);
+    formatTick(buf, sizeof buf, t, xs);
+    const ImVec2 ts = ImGui::CalcTextSize(buf);
+    dl->AddText(ImVec2(x - ts.x * 0.5f, b.y + 2), text, buf);
+  }
+  if (y0 < 0 && y1 > 0) dl->AddLine(ImVec2(a.x, Y(0)), ImVec2(b.x, Y(0)), axis);
+  dl->AddRect(a, b, axis);
+  if (y_label && *y_label) dl->AddText(ImVec2(origin.x + 2, origin.y + top), text, y_label);
+
+  // Series: one min/max pair per pixel column keeps spikes (impacts) visible at any density.
+  dl->PushClipRect(a, b, true);
+  const int columns = std::max(1, static_cast<int>(b.x - a.x));
+  ImVector<ImVec2> pts;
+  for (const auto& s : series) {
+    if (!usable(s) || !s.visible) continue;
+    pts.resize(0);
+    const int i0 = std::max(lowerBound(s, t0) - 1, 0);
+    int col = -1;
+    double vmin = 0, vmax = 0, tcol = 0;
+    bool min_first = true;
+    auto flush = [&]() {
+      if (col < 0) return;
+      const float x = X(tcol);
+      if (vmin == vmax) {
+        pts.push_back(ImVec2(x, Y(vmin)));
+      } else if (min_first) {
+        pts.push_back(ImVec2(x, Y(vmin)));
+        pts.push_back(ImVec2(x, Y(vmax)));
+      } else {
+        pts.push_back(ImVec2(x, Y(vmax)));
+        pts.push_back(ImVec2(x, Y(vmin)));
+      }
+    };
+    for (int i = i0; i < s.count; ++i) {
+      const double t = s.time(s.user, i);
+      const double v = s.value(s.user, i);
+      if (!std::isfinite(v) || !std::isfinite(t)) continue;
+      const int c = static_cast<int>(std::floor((t - t0) / (t1 - t0) * columns));
+      if (c != col) {
+        flush();
+        col = c;
+        vmin = vmax = v;
+        tcol = t;
+        min_first = true;
+      } else {
+        if (v < vmin) {
+          vmin = v;
+          min_first = false;
+        }
+        vmax = std::max(vmax, v);
+      }
+      if (t > t1) break;
+    }
+    flush();
+    if (pts.Size >= 2) dl->AddPolyline(pts.Data, pts.Size, s.color, ImDrawFlags_None, 1.5f);
+    out.points_drawn += pts.Size;
+  }
+  dl->PopClipRect();
+
+  // Legend, top-left inside the data area.
+  {
+    float x = a.x + 6, y = a.y + 4;
+    float w = 0;
+    for (const auto& s : series) w = std::max(w, ImGui::CalcTextSize(s.name).x);
+    const float lh = font + 2;
+    const auto n = static_cast<float>(series.size());
+    dl->AddRectFilled(ImVec2(x - 3, y - 2), ImVec2(x + w + font + 10, y + lh * n + 2),
+                      IM_COL32(10, 12, 16, 200), 3.f);
+    for (const auto& s : series) {
+      dl->AddRectFilled(ImVec2(x, y + 3), ImVec2(x + font - 4, y + font - 1), s.color);
+      dl->AddText(ImVec2(x + font + 2, y), s.visible ? text : IM_COL32(110, 110, 110, 255), s.name);
+      y += lh;
+    }
+  }
+
+  // Hover read-out: vertical line and the value of every series at the nearest sample.
+  st.hovered = false;
+  if (hovered) {
+    const ImVec2 m = ImGui::GetIO().MousePos;
+    if (m.x >= a.x && m.x <= b.x && m.y >= a.y && m.y <= b.y) {
+      const double t = t0 + (m.x - a.x) / (b.x - a.x) * (t1 - t0);
+      st.hovered = true;
+      st.hover_t = t;
+      dl->AddLine(ImVec2(m.x, a.y), ImVec2(m.x, b.y), IM_COL32(255, 255, 255, 160));
+      ImGui::BeginTooltip();
+      ImGui::Text("t = %.3f s", t);
+      for (const auto& s : series) {
+        if (!usable(s) || !s.visible) continue;
+        int i = std::clamp(lowerBound(s, t), 0, s.count - 1);
+        if (i > 0 && std::abs(s.time(s.user, i - 1) - t) < std::abs(s.time(s.user, i) - t)) --i;
+        const double v = s.value(s.user, i);
+        dl->AddCircleFilled(ImVec2(X(s.time(s.user, i)), Y(v)), 3.f, s.color);
+        ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(s.color), "%s: %.4g", s.name, v);
+      }
+      ImGui::EndTooltip();
+    }
+  }
+  ImGui::PopID();
+  return out;
+}
+
+}  // namespace forcelab::ui

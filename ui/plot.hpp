@@ -1,0 +1,50 @@
+// Multi-series scrolling plot drawn with ImDrawList (core ImGui 1.86 has only single-series
+// PlotLines): axes with tick labels, legend, coloured series, time window, pause, hover read-out.
+#pragma once
+
+#include <imgui.h>
+
+#include <span>
+
+namespace forcelab::ui {
+
+/// One series: `count` samples, oldest first, with non-decreasing time. Values come through an
+/// accessor so that ring buffers need no copy.
+struct PlotSeries {
+  const char* name = "";
+  ImU32 color = IM_COL32_WHITE;
+  int count = 0;
+  const void* user = nullptr;
+  double (*time)(const void* user, int i) = nullptr;
+  double (*value)(const void* user, int i) = nullptr;
+  bool visible = true;
+};
+
+/// The user's settings of one plot; kept by the caller across frames.
+struct PlotState {
+  double window_s = 5.0;  // s of time shown
+  bool paused = false;    // freezes the time axis at paused_end
+  double paused_end = 0.0;
+  bool auto_y = true;
+  double y_min = -1.0, y_max = 1.0;
+  // Read-out of the last frame (for tests and the caller): hovered time, or NaN-free false.
+  bool hovered = false;
+  double hover_t = 0.0;
+};
+
+/// Result of one draw (pixel rectangle of the data area, time range shown).
+struct PlotFrame {
+  ImVec2 min{0, 0}, max{0, 0};
+  double t0 = 0, t1 = 0, y0 = 0, y1 = 0;
+  int points_drawn = 0;
+};
+
+/// "Nice" tick step (1, 2 or 5 times a power of ten) giving at most about `max_ticks` ticks.
+double niceStep(double range, int max_ticks);
+
+/// Draws the plot in a child region of `size` (negative: fill available space), with a small
+/// toolbar (window, pause, auto-y) when `toolbar` is true.
+PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotState& state,
+                     ImVec2 size, const char* y_label, bool toolbar = true);
+
+}  // namespace forcelab::ui

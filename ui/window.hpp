@@ -1,0 +1,63 @@
+// The desktop window: SDL2 + OpenGL 3.3 core context + ImGui's SDL platform backend + forcelab's
+// FrameRenderer (the same one the offscreen path uses). Main thread only.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "ui/frame_renderer.hpp"
+#include "ui/panels.hpp"
+#include "ui/snapshot.hpp"
+
+union SDL_Event;
+struct SDL_Window;
+
+namespace forcelab::ui {
+
+struct WindowOptions {
+  std::string title = "forcelab";
+  int width = 1440, height = 900;
+  bool vsync = true;
+  bool hidden = false;  // tests: create the window without showing it
+};
+
+class Window {
+ public:
+  Window();
+  Window(const Window&) = delete;
+  Window& operator=(const Window&) = delete;
+  ~Window();
+
+  /// Initialises SDL video, creates the window and a 3.3 core context, loads GL through
+  /// SDL_GL_GetProcAddress. False with a message (no display, no GL 3.3...) in `err`.
+  bool open(const WindowOptions& opt, std::string& err);
+  void close();
+  bool isOpen() const;
+
+  /// Drains SDL's event queue: ImGui input, mouse orbit (left drag), pan (right or middle drag),
+  /// zoom (wheel) when ImGui does not want the mouse, 'R' resets the view. Events are also
+  /// passed to `on_event` when set (gamepad hot-plug for the app). False once the user closed
+  /// the window (or SDL_QUIT arrived).
+  bool pollEvents();
+  std::function<void(const SDL_Event&)> on_event;
+
+  /// Draws one frame (3-D view + panels) and swaps; requests from the panels are appended.
+  void frame(const Scene& scene, const Snapshot& snap, UiModel& model, UiRequests& req);
+
+  FrameRenderer& renderer() { return frame_; }
+  SDL_Window* sdlWindow() const { return window_; }
+  /// Drawable size in pixels.
+  void drawableSize(int& w, int& h) const;
+  bool closeRequested() const { return close_requested_; }
+
+ private:
+  SDL_Window* window_ = nullptr;
+  void* gl_ctx_ = nullptr;
+  bool imgui_sdl_ = false, close_requested_ = false, sdl_video_ = false;
+  int drag_button_ = 0;  // SDL button that started a drag in the 3-D view (0: none)
+  FrameRenderer frame_;
+  FrameLayout layout_;
+};
+
+}  // namespace forcelab::ui
