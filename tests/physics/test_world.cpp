@@ -414,6 +414,52 @@ TEST(PhysicsWorld, StaticReadingMinusWeightEqualsContactWrench) {
   EXPECT_GT(std::abs(t.contact_wrench_task[0]), 1.0);  // with a lateral part held by friction
 }
 
+TEST(PhysicsWorld, SensorReadsTheToolsInertiaInMotion) {
+  // Free motion, no contact: the end effector exerts m (g - a_com) on the sensor. a_com here comes
+  // from the second difference of the tool COM's positions (independent of the velocity difference
+  // the sensor model uses).
+  WorldConfig cfg = freeConfig();
+  cfg.sensor.force_noise = 0;
+  cfg.sensor.torque_noise = 0;
+  World w(cfg);
+  Model model(cfg);
+  Vec6 amp;
+  amp << 4, 6, 3, 0.4, 0.4, 0.2;
+  std::array<Vec3, 3> p = {Vec3::Zero(), Vec3::Zero(),
+                           Vec3::Zero()};  // COM positions at steps n-2, n-1, n
+  control::StrainGaugeSet s;
+  std::uint64_t last = ~0ull;
+  double worst = 0, max_dyn = 0;
+  int checked = 0;
+  for (int k = 0; k < static_cast<int>(0.6 * cfg.physics_rate); ++k) {
+    const double ph = 2 * std::numbers::pi * 2.0 * w.time();
+    w.step(model.gravityTorque(w.truth().q) + amp * std::sin(ph));
+    p[0] = p[1];
+    p[1] = p[2];
+    p[2] = w.truth().sensor_pose * cfg.arm.tool.com;
+    if (k < 2 || !w.latestGauges(s) || s.seq == last) continue;
+    last = s.seq;
+    const Vec3 a = (p[2] - 2 * p[1] + p[0]) / (w.dt() * w.dt());
+    const Vec3 expected = cfg.arm.tool.mass * (Vec3(0, 0, -kG) - a);
+    const Vec3 f = w.truth().sensor_pose.linear() * w.truth().sensor_wrench.head<3>();
+    worst = std::max(worst, (f - expected).norm());
+    max_dyn = std::max(max_dyn, cfg.arm.tool.mass * a.norm());
+    ++checked;
+  }
+  ASSERT_GT(checked, 200);
+  // The motion is violent enough that the inertial part matters (several N on a 5.6 N weight).
+  EXPECT_GT(max_dyn, 2.0);
+  // The two accelerations differ by O(dt * jerk) (semi-implicit Euler, positions nonlinear in q):
+  // relative to the acceleration that is dt times the motion's fastest rate (a few 10 rad/s for
+  // the wrist), about 1%; 2% of the largest dynamic force. A sensor without the inertial term
+  // would be off by the whole dynamic part (100%).
+  EXPECT_LT(worst, 0.02 * max_dyn) << "largest dynamic force " << max_dyn;
+  std::printf(
+      "[ measured ] moving tool: sensor force vs m(g - a): worst %.2e N (dynamic part up to "
+      "%.2f N)\n",
+      worst, max_dyn);
+}
+
 TEST(PhysicsWorld, ResolversQuantizeTo16Bits) {
   WorldConfig cfg = freeConfig();
   cfg.q0 << 0.1234567, -0.3688, 1.1910, -2.5, 0.7486, 3.0;
