@@ -22,15 +22,16 @@ using control::Mat3;
 using control::Shape;
 using control::Vec3;
 
-/// Collects urdfdom's console output instead of printing it; we quote the last error.
+/// Collects urdfdom's console output instead of printing it; we quote its first error.
 class CaptureHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/,
            int /*line*/) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) last = text;
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) last_error = text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN && first.empty()) first = text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty())
+      first_error = text;
   }
-  std::string last, last_error;
+  std::string first, first_error;  // the first is the most specific (urdfdom unwinds after it)
 };
 
 std::mutex& parseMutex() {
@@ -269,7 +270,8 @@ class Loader {
       return std::nullopt;
     }
 
-    // Joint types along the path, and the count of moving joints before the sensor.
+    // Joint types along the path, then the count of moving joints before the sensor, then no
+    // moving joint after it.
     int moving = 0;
     for (std::size_t i = 1; i < path.size(); ++i) {
       const auto& j = path[i]->parent_joint;
@@ -277,27 +279,27 @@ class Loader {
         fail("link '" + path[i]->name + "'", "found no parent joint; allowed a tree");
         return std::nullopt;
       }
-      const std::string where = "joint '" + j->name + "'";
       if (!isMoving(j->type) && j->type != urdf::Joint::FIXED) {
-        fail(where, std::string("found type ") + jointTypeName(j->type) +
-                        "; allowed revolute, continuous or fixed");
+        fail("joint '" + j->name + "'", std::string("found type ") + jointTypeName(j->type) +
+                                            "; allowed revolute, continuous or fixed");
         return std::nullopt;
       }
-      if (isMoving(j->type)) {
-        if (i > sensor_idx) {
-          fail(where, std::string("found a ") + jointTypeName(j->type) +
-                          " joint after the sensor frame '" + sensor_frame +
-                          "'; allowed fixed joints only between the sensor and the tool frame");
-          return std::nullopt;
-        }
-        ++moving;
-      }
+      if (isMoving(j->type) && i <= sensor_idx) ++moving;
     }
     if (moving != control::kJoints) {
       fail("chain '" + root->name + "' -> '" + sensor_frame + "'",
            "found " + std::to_string(moving) +
                " revolute/continuous joints before the sensor frame; allowed exactly 6");
       return std::nullopt;
+    }
+    for (std::size_t i = sensor_idx + 1; i < path.size(); ++i) {
+      const auto& j = path[i]->parent_joint;
+      if (isMoving(j->type)) {
+        fail("joint '" + j->name + "'",
+             std::string("found a ") + jointTypeName(j->type) + " joint after the sensor frame '" +
+                 sensor_frame + "'; allowed fixed joints only between the sensor and the tool");
+        return std::nullopt;
+      }
     }
 
     control::ArmDescription d;
@@ -478,6 +480,7 @@ std::optional<control::ArmDescription> loadArmText(const std::string& xml,
   try {
     urdf::ModelInterfaceSharedPtr model;
     std::string urdfdom_msg;
+    bool logged_error = false;
     {
       std::lock_guard<std::mutex> lock(parseMutex());
       CaptureHandler capture;
@@ -485,18 +488,26 @@ std::optional<control::ArmDescription> loadArmText(const std::string& xml,
       try {
         model = urdf::parseURDF(xml);
       } catch (const std::exception& e) {
-        capture.last_error = e.what();
+        if (capture.first_error.empty()) capture.first_error = e.what();
         model.reset();
       }
       console_bridge::restorePreviousOutputHandler();
-      urdfdom_msg = capture.last_error.empty() ? capture.last : capture.last_error;
+      logged_error = !capture.first_error.empty();
+      urdfdom_msg = logged_error ? capture.first_error : capture.first;
     }
+    for (char& c : urdfdom_msg)
+      if (c == '\n' || c == '\r') c = ' ';
     if (!model) {
-      for (char& c : urdfdom_msg)
-        if (c == '\n' || c == '\r') c = ' ';
       error = source + ": not a valid URDF" +
               (urdfdom_msg.empty() ? std::string() : " (urdfdom: " + urdfdom_msg + ")") +
               "; allowed an XML <robot> document of links and joints";
+      return std::nullopt;
+    }
+    // urdfdom drops elements it cannot read (a mass of "nan", a number out of range) with an
+    // error on the console and carries on; we refuse the file instead.
+    if (logged_error) {
+      error = source + ": found an element urdfdom cannot read (" + urdfdom_msg +
+              "); allowed finite numbers and well-formed URDF elements";
       return std::nullopt;
     }
     Loader loader(source, error);

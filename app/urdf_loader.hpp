@@ -28,7 +28,7 @@ namespace forcelab::app {
 
 /// Loads `path`. On failure returns std::nullopt and writes one line to `error`:
 /// "FILE: WHERE: found WHAT; allowed WHAT". Never throws, never crashes; urdfdom's own console
-/// output is captured (its last message is quoted in ours) rather than printed.
+/// output is captured (its first error is quoted in ours) rather than printed.
 std::optional<control::ArmDescription> loadArm(const std::string& path,
                                                const std::string& sensor_frame,
                                                const std::string& tool_frame, std::string& error);

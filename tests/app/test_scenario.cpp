@@ -1,0 +1,371 @@
+// The scenario parser: defaults, every key, and each class of error with its key and line.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "app/scenario.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using forcelab::app::parseScenario;
+using forcelab::app::parseScenarioText;
+using forcelab::app::resolvePath;
+using forcelab::app::Scenario;
+using forcelab::app::ScenarioError;
+using forcelab::control::Vec6;
+
+const std::string kAssets = FORCELAB_ASSET_DIR;
+
+/// A scenario text parsed as if it were the file /tmp/.../s.yaml (that folder exists).
+struct Tmp {
+  fs::path dir;
+  explicit Tmp(const std::string& tag) {
+    dir = fs::temp_directory_path() /
+          ("forcelab_test_scenario_" + tag + "_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+  }
+  ~Tmp() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  [[nodiscard]] std::string path(const std::string& name = "s.yaml") const {
+    return (dir / name).string();
+  }
+};
+
+std::optional<Scenario> parse(const std::string& text, ScenarioError& err) {
+  static const Tmp tmp("text");
+  return parseScenarioText(text, tmp.path(), kAssets, err);
+}
+
+/// Parses text that must fail; returns the one-line message.
+std::string failure(const std::string& text, ScenarioError* out = nullptr) {
+  ScenarioError err;
+  const auto s = parse(text, err);
+  EXPECT_FALSE(s) << "accepted:\n" << text;
+  if (out) *out = err;
+  const std::string m = err.str();
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  return m;
+}
+
+/// Expects the error's key and line exactly, and the message to contain `what`.
+void expectError(const std::string& text, const std::string& key, int line,
+                 const std::string& what) {
+  ScenarioError err;
+  const std::string m = failure(text, &err);
+  EXPECT_EQ(err.key, key) << m;
+  EXPECT_EQ(err.line, line) << m;
+  EXPECT_NE(err.message.find(what), std::string::npos) << m;
+  EXPECT_EQ(err.message.rfind("found ", 0), 0u) << "found X; allowed Y: " << m;
+  EXPECT_NE(err.message.find("; allowed "), std::string::npos) << m;
+}
+
+TEST(Scenario, EmptyFileGivesDefaults) {
+  ScenarioError err;
+  const auto s = parse("", err);
+  ASSERT_TRUE(s) << err.str();
+  const Scenario d;
+  EXPECT_EQ(s->duration, d.duration);
+  EXPECT_EQ(s->seed, 1u);
+  EXPECT_EQ(s->rates.control, 300);
+  EXPECT_EQ(s->rates.sensor, 416);
+  EXPECT_EQ(s->rates.joystick, 30);
+  EXPECT_EQ(s->rates.interpolator, 150);
+  EXPECT_EQ(s->rates.physics, 3000);
+  EXPECT_EQ(s->controller.type, "integral");
+  EXPECT_TRUE(s->controller.gains.empty());
+  EXPECT_TRUE(s->hybrid.force_axes[2]);
+  EXPECT_TRUE(s->hybrid.bidirectional);
+  EXPECT_EQ(s->filters.velocity_window, d.filters.velocity_window);
+  EXPECT_EQ(s->sensor.drop, 4);
+  EXPECT_TRUE(s->input.empty());
+  EXPECT_TRUE(s->events.empty());
+  // The default arm is found through the asset folder.
+  EXPECT_TRUE(fs::is_regular_file(s->arm.model_path)) << s->arm.model_path;
+  EXPECT_EQ(fs::path(s->arm.model_path).filename(), "ddarm2.urdf");
+  // Null maps keep defaults too.
+  const auto s2 = parse("rates:\nsensor:\n", err);
+  ASSERT_TRUE(s2) << err.str();
+  EXPECT_EQ(s2->rates.control, 300);
+}
+
+constexpr const char* kFull = R"(duration: 6.5
+seed: 42
+rates: {control: 500, sensor: 416, joystick: 25, interpolator: 125, physics: 5000}
+arm: {model: assets/arms/ddarm2.urdf, q0: [0.1, -0.3, 1.2, 0.0, 0.7, 0.2], sensor_frame: ft_sensor, tool_frame: tool_tip}
+actuator: {torque_scale: 0.8, torque_limit: [300, 300, 150, 40, 40, 40], friction: 0.5, viscous: [1, 1, 1, 0.1, 0.1, 0.1]}
+sensor: {noise: 0.2, drop: 0, torque_noise_arm: 0.04, resolver_bits: 14}
+surface: {type: wall, stiffness: 2.0e4, damping: 30, friction: 0.4, position: [1.0, 0.1, 0.5], size: [0.5, 0.6, 0.04]}
+teleop: {max_speed: 0.1, max_turn: 0.4, max_force: 25, max_torque: 3}
+filters: {velocity_window: [4, 4, 4, 2, 2, 2], force_cutoff: 12}
+controller: {type: pi, gains: {Kfp: 0.4, Kfi: [5, 5, 6, 5, 5, 5], Kv: 10}}
+hybrid: {force_axes: [z, rx], to_force: 3.0, from_force: 0.5, switching: unidirectional}
+safety: {max_force: 120, max_speed: 1.5, torque_rate: 10000, overrun_limit: 5}
+input:
+  - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}
+  - {t: 1.5, axes: [0.2, -1, 1, 0, 0, -0.3]}
+events:
+  - {t: 2.0, controller: {type: impact, gains: {Kfp: -0.5, Kfi: 22.5}}}
+  - {t: 2.5, gains: {Kfi: 30}}
+  - {t: 3.0, bidirectional: true, zero_sensor: true}
+)";
+
+TEST(Scenario, EveryKeyParsed) {
+  ScenarioError err;
+  const auto s = parse(kFull, err);
+  ASSERT_TRUE(s) << err.str();
+  EXPECT_EQ(s->duration, 6.5);
+  EXPECT_EQ(s->seed, 42u);
+  EXPECT_EQ(s->rates.control, 500);
+  EXPECT_EQ(s->rates.joystick, 25);
+  EXPECT_EQ(s->rates.interpolator, 125);
+  EXPECT_EQ(s->rates.physics, 5000);
+  EXPECT_EQ(s->arm.q0[5], 0.2);
+  EXPECT_EQ(s->arm.model, "assets/arms/ddarm2.urdf");
+  EXPECT_TRUE(fs::equivalent(s->arm.model_path, kAssets + "/arms/ddarm2.urdf"));
+  EXPECT_EQ(s->actuator.torque_scale, 0.8);
+  EXPECT_EQ(s->actuator.torque_limit[2], 150);
+  EXPECT_EQ(s->actuator.friction, Vec6::Constant(0.5));
+  EXPECT_EQ(s->actuator.viscous[3], 0.1);
+  EXPECT_EQ(s->sensor.noise, 0.2);
+  EXPECT_EQ(s->sensor.drop, 0);
+  EXPECT_EQ(s->sensor.torque_noise_arm, 0.04);
+  EXPECT_EQ(s->sensor.resolver_bits, 14);
+  EXPECT_EQ(s->surface.type, "wall");
+  EXPECT_EQ(s->surface.stiffness, 2.0e4);
+  EXPECT_EQ(s->surface.damping, 30);
+  EXPECT_EQ(s->surface.friction, 0.4);
+  EXPECT_EQ(s->surface.position.x(), 1.0);
+  EXPECT_EQ(s->surface.size.z(), 0.04);
+  EXPECT_EQ(s->teleop.max_speed, 0.1);
+  EXPECT_EQ(s->teleop.max_turn, 0.4);
+  EXPECT_EQ(s->teleop.max_force, 25);
+  EXPECT_EQ(s->teleop.max_torque, 3);
+  EXPECT_EQ(s->filters.velocity_window[0], 4);
+  EXPECT_EQ(s->filters.velocity_window[5], 2);
+  EXPECT_EQ(s->filters.force_cutoff, 12);
+  EXPECT_EQ(s->controller.type, "pi");
+  ASSERT_EQ(s->controller.gains.size(), 3u);
+  EXPECT_EQ(s->controller.gains.at("Kfp"), Vec6::Constant(0.4));
+  EXPECT_EQ(s->controller.gains.at("Kfi")[2], 6);
+  EXPECT_EQ(s->controller.gain_lines.at("Kv"), 10);
+  EXPECT_EQ(s->controller.line, 10);
+  EXPECT_TRUE(s->hybrid.force_axes[2]);
+  EXPECT_TRUE(s->hybrid.force_axes[3]);
+  EXPECT_FALSE(s->hybrid.force_axes[0]);
+  EXPECT_EQ(s->hybrid.to_force, 3.0);
+  EXPECT_EQ(s->hybrid.from_force, 0.5);
+  EXPECT_FALSE(s->hybrid.bidirectional);
+  EXPECT_EQ(s->safety.max_force, 120);
+  EXPECT_EQ(s->safety.overrun_limit, 5);
+  ASSERT_EQ(s->input.size(), 2u);
+  EXPECT_EQ(s->input[1].t, 1.5);
+  EXPECT_EQ(s->input[1].axes[1], -1);
+  ASSERT_EQ(s->events.size(), 3u);
+  ASSERT_TRUE(s->events[0].controller);
+  EXPECT_EQ(s->events[0].controller->type, "impact");
+  EXPECT_EQ(s->events[0].controller->gains.at("Kfp"), Vec6::Constant(-0.5));
+  EXPECT_EQ(s->events[0].line, 17);
+  EXPECT_EQ(s->events[1].gains.at("Kfi"), Vec6::Constant(30));
+  EXPECT_FALSE(s->events[1].controller);
+  EXPECT_EQ(s->events[2].bidirectional, std::optional<bool>(true));
+  EXPECT_TRUE(s->events[2].zero_sensor);
+}
+
+TEST(Scenario, MessageFormatFromTheBrief) {
+  ScenarioError err;
+  failure("duration: 4\ncontroller:\n  type: integral\n  gains: {Kfi: -3}\n", &err);
+  EXPECT_EQ(err.str(), err.file +
+                           ":4: key 'controller.gains.Kfi': found -3; allowed a number in "
+                           "[0, 1000] 1/s");
+}
+
+TEST(Scenario, UnknownKeysAtEveryLevel) {
+  expectError("duration: 4\nspeed: 3\n", "speed", 2, "unknown key");
+  expectError("rates:\n  control: 300\n  contrl: 200\n", "rates.contrl", 3, "unknown key");
+  expectError("controller: {type: integral, gain: {Kfi: 1}}\n", "controller.gain", 1,
+              "unknown key");
+  expectError("input:\n  - {t: 0, axes: [0,0,0,0,0,0], button: 1}\n", "input[0].button", 2,
+              "unknown key");
+  expectError("events:\n  - {t: 1, zero_sensor: true}\n  - {t: 2, gain: {Kfi: 1}}\n",
+              "events[1].gain", 3, "unknown key");
+  // A gain the running strategy does not have.
+  expectError("controller: {type: integral, gains: {Kfd: 1}}\n", "controller.gains.Kfd", 1,
+              "does not have");
+  expectError("duration: 1\nduration: 2\n", "duration", 2, "second time");
+}
+
+TEST(Scenario, WrongTypes) {
+  expectError("duration: [1, 2]\n", "duration", 1, "found a list of 2 items");
+  expectError("duration: four\n", "duration", 1, "found four");
+  expectError("seed: 1.5\n", "seed", 1, "an integer");
+  expectError("rates: 300\n", "rates", 1, "a map");
+  expectError("arm: {q0: [0, 0, 0]}\n", "arm.q0", 1, "a list of 3 items");
+  expectError("hybrid: {switching: sideways}\n", "hybrid.switching", 1,
+              "bidirectional or unidirectional");
+  expectError("hybrid: {force_axes: z}\n", "hybrid.force_axes", 1, "a list of axis names");
+  expectError("hybrid: {force_axes: [z, w]}\n", "hybrid.force_axes[1]", 1, "found w");
+  expectError("hybrid: {force_axes: [z, z]}\n", "hybrid.force_axes[1]", 1, "second time");
+  expectError("controller: {type: fuzzy}\n", "controller.type", 1, "found fuzzy");
+  expectError("events:\n  - {t: 1, zero_sensor: maybe}\n", "events[0].zero_sensor", 2,
+              "true or false");
+  expectError("input: {t: 0}\n", "input", 1, "a list");
+  expectError("surface: {type: floor}\n", "surface.type", 1, "table or wall");
+}
+
+TEST(Scenario, OutOfRange) {
+  expectError("rates: {control: 0}\n", "rates.control", 1, "found 0");
+  expectError("rates: {control: 300, physics: 200}\n", "rates.physics", 1, "rates.control");
+  // physics need not be a multiple of control.
+  ScenarioError err;
+  EXPECT_TRUE(parse("rates: {control: 300, physics: 1000}\n", err)) << err.str();
+  expectError("duration: 0\n", "duration", 1, "(0, 3600] s");
+  expectError("duration: 3600.5\n", "duration", 1, "(0, 3600] s");
+  expectError("sensor: {noise: -0.1}\n", "sensor.noise", 1, "found -0.1");
+  expectError("sensor: {drop: -1}\n", "sensor.drop", 1, "found -1");
+  expectError("surface: {stiffness: 50}\n", "surface.stiffness", 1, "[100, 1e+07] N/m");
+  expectError("surface: {stiffness: 2e7}\n", "surface.stiffness", 1, "[100, 1e+07] N/m");
+  expectError("actuator: {torque_scale: 0}\n", "actuator.torque_scale", 1, "(0, 2]");
+  expectError("actuator: {torque_scale: 2.01}\n", "actuator.torque_scale", 1, "(0, 2]");
+  expectError("actuator: {friction: [0, 0, -1, 0, 0, 0]}\n", "actuator.friction[2]", 1, "found -1");
+  expectError("filters: {velocity_window: [5, 5, 0, 3, 3, 3]}\n", "filters.velocity_window[2]", 1,
+              "[1, 100]");
+  expectError("filters: {velocity_window: [5, 5, 5, 3, 3, 101]}\n", "filters.velocity_window[5]", 1,
+              "[1, 100]");
+  expectError("hybrid:\n  to_force: 1.0\n  from_force: 1.0\n", "hybrid.to_force", 2,
+              "to_force > from_force");
+  expectError("hybrid: {from_force: -1, to_force: 2}\n", "hybrid.from_force", 1, "found -1");
+  expectError("input:\n  - {t: 0, axes: [0, 0, 1.5, 0, 0, 0]}\n", "input[0].axes[2]", 2, "[-1, 1]");
+  expectError(
+      "input:\n  - {t: 1, axes: [0, 0, 0, 0, 0, 0]}\n  - {t: 0.5, axes: [0, 0, 0, 0, 0, 0]}\n",
+      "input[1].t", 3, "sorted");
+  expectError("duration: 4\nevents:\n  - {t: 5, zero_sensor: true}\n", "events[0].t", 3,
+              "[0, 4] s");
+  expectError("events:\n  - {t: 2, zero_sensor: true}\n  - {t: 1, zero_sensor: true}\n",
+              "events[1].t", 3, "sorted");
+  expectError("controller: {type: integral, gains: {Kfi: 2000}}\n", "controller.gains.Kfi", 1,
+              "[0, 1000] 1/s");
+  expectError("controller: {type: integral, gains: {Kfi: [1, 2, 3, 4, 5, 5000]}}\n",
+              "controller.gains.Kfi[5]", 1, "found 5000");
+  expectError("duration: 3600\nrates: {control: 5000, physics: 5000}\n", "duration", 1,
+              "control cycles");
+}
+
+TEST(Scenario, EventGainsCheckedAgainstRunningStrategy) {
+  // After the switch to cartesian_pd, Kfi is not a gain of the running strategy.
+  expectError(
+      "events:\n  - {t: 1, controller: {type: cartesian_pd}}\n  - {t: 2, gains: {Kfi: 3}}\n",
+      "events[1].gains.Kfi", 3, "'cartesian_pd' does not have");
+  expectError("events:\n  - {t: 1, controller: {gains: {Kfi: 3}}}\n", "events[0].controller", 2,
+              "no 'type'");
+  expectError("events:\n  - {t: 1}\n", "events[0]", 2, "no action");
+  expectError("events:\n  - {zero_sensor: true}\n", "events[0]", 2, "no 't'");
+}
+
+TEST(Scenario, NanAndInfRejected) {
+  expectError("sensor: {noise: .nan}\n", "sensor.noise", 1, "found .nan");
+  expectError("duration: .inf\n", "duration", 1, "found .inf");
+  expectError("surface: {damping: nan}\n", "surface.damping", 1, "found nan");
+  expectError("controller: {gains: {Kfi: .nan}}\n", "controller.gains.Kfi", 1, "found");
+  expectError("input:\n  - {t: 0, axes: [0, 0, -.inf, 0, 0, 0]}\n", "input[0].axes[2]", 2,
+              "found -.inf");
+  expectError("arm: {q0: [0, 0, 0, 0, 0, 1e999]}\n", "arm.q0[5]", 1, "found 1e999");
+}
+
+TEST(Scenario, ScalarFillsSix) {
+  ScenarioError err;
+  const auto s = parse(
+      "actuator: {torque_limit: 50, friction: 0.25}\nfilters: {velocity_window: 7}\n"
+      "controller: {type: integral, gains: {Kv: 12}}\n",
+      err);
+  ASSERT_TRUE(s) << err.str();
+  EXPECT_EQ(s->actuator.torque_limit, Vec6::Constant(50));
+  EXPECT_EQ(s->actuator.friction, Vec6::Constant(0.25));
+  for (int n : s->filters.velocity_window) EXPECT_EQ(n, 7);
+  EXPECT_EQ(s->controller.gains.at("Kv"), Vec6::Constant(12));
+}
+
+TEST(Scenario, MalformedYamlGivesParserLine) {
+  ScenarioError err;
+  failure("duration: 4\nrates: {control: 300\nseed: 2\n", &err);
+  EXPECT_GT(err.line, 1) << err.str();
+  EXPECT_NE(err.message.find("malformed YAML"), std::string::npos) << err.str();
+  failure("- a\n- b\n", &err);
+  EXPECT_NE(err.message.find("a map of scenario keys"), std::string::npos) << err.str();
+}
+
+TEST(Scenario, RelativePaths) {
+  const Tmp tmp("paths");
+  // Next to the scenario first.
+  fs::copy_file(kAssets + "/arms/ddarm2.urdf", tmp.dir / "mine.urdf");
+  std::ofstream(tmp.path("a.yaml")) << "arm: {model: mine.urdf}\n";
+  ScenarioError err;
+  auto s = parseScenario(tmp.path("a.yaml"), kAssets, err);
+  ASSERT_TRUE(s) << err.str();
+  EXPECT_TRUE(fs::equivalent(s->arm.model_path, tmp.dir / "mine.urdf"));
+  // Then the asset folder ("arms/...") and its parent ("assets/arms/...").
+  std::ofstream(tmp.path("b.yaml")) << "arm: {model: arms/ddarm2.urdf}\n";
+  s = parseScenario(tmp.path("b.yaml"), kAssets, err);
+  ASSERT_TRUE(s) << err.str();
+  EXPECT_TRUE(fs::equivalent(s->arm.model_path, kAssets + "/arms/ddarm2.urdf"));
+  std::ofstream(tmp.path("c.yaml")) << "arm: {model: assets/arms/ddarm2.urdf}\n";
+  s = parseScenario(tmp.path("c.yaml"), kAssets, err);
+  ASSERT_TRUE(s) << err.str();
+  EXPECT_TRUE(fs::equivalent(s->arm.model_path, kAssets + "/arms/ddarm2.urdf"));
+  // The scenario folder wins over the asset folder.
+  fs::create_directories(tmp.dir / "arms");
+  fs::copy_file(kAssets + "/arms/ddarm2.urdf", tmp.dir / "arms" / "ddarm2.urdf");
+  s = parseScenario(tmp.path("b.yaml"), kAssets, err);
+  ASSERT_TRUE(s) << err.str();
+  EXPECT_TRUE(fs::equivalent(s->arm.model_path, tmp.dir / "arms" / "ddarm2.urdf"));
+  // Found nowhere: names arm.model and its line.
+  std::ofstream(tmp.path("d.yaml")) << "duration: 1\narm:\n  model: nowhere.urdf\n";
+  EXPECT_FALSE(parseScenario(tmp.path("d.yaml"), kAssets, err));
+  EXPECT_EQ(err.key, "arm.model");
+  EXPECT_EQ(err.line, 3);
+  EXPECT_NE(err.str().find(tmp.path("d.yaml") + ":3: key 'arm.model': found 'nowhere.urdf'"),
+            std::string::npos)
+      << err.str();
+  EXPECT_EQ(resolvePath("nowhere.urdf", tmp.dir.string(), kAssets), "");
+  EXPECT_EQ(resolvePath("", tmp.dir.string(), kAssets), "");
+}
+
+TEST(Scenario, MissingAndOversizedFiles) {
+  ScenarioError err;
+  EXPECT_FALSE(parseScenario("/nonexistent/s.yaml", kAssets, err));
+  EXPECT_EQ(err.str(),
+            "/nonexistent/s.yaml: scenario file not found; allowed a path to an "
+            "existing YAML file");
+  const Tmp tmp("big");
+  {
+    std::ofstream big(tmp.path("big.yaml"));
+    big << "duration: 4\n";
+    for (int i = 0; i < 10000; ++i) big << "# padding padding padding\n";
+  }
+  EXPECT_FALSE(parseScenario(tmp.path("big.yaml"), kAssets, err));
+  EXPECT_NE(err.message.find("at most 65536 bytes"), std::string::npos) << err.str();
+  // Deep nesting is refused before yaml-cpp recurses.
+  EXPECT_NE(failure(std::string(5000, '[')).find("nested"), std::string::npos);
+}
+
+TEST(Scenario, ShippedScenariosParse) {
+  // Every scenario the project ships must be valid (none yet is not a failure of this test).
+  const fs::path dir = fs::path(kAssets) / "scenarios";
+  if (!fs::exists(dir)) GTEST_SKIP() << "no assets/scenarios";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    ScenarioError err;
+    EXPECT_TRUE(parseScenario(e.path().string(), kAssets, err)) << err.str();
+    ++n;
+  }
+  RecordProperty("scenarios", n);
+}
+
+}  // namespace

@@ -1,0 +1,338 @@
+// The shipped URDF against the fixture in code, and every class of bad URDF against its message.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "app/urdf_loader.hpp"
+#include "common/ddarm_fixture.hpp"
+
+namespace {
+
+using forcelab::app::loadArm;
+using forcelab::app::loadArmText;
+using forcelab::control::Iso3;
+using forcelab::control::Mat3;
+using forcelab::control::Vec3;
+
+std::string assetDir() { return FORCELAB_ASSET_DIR; }
+
+// Both sides are built from the same decimal numbers; the only differences are rounding of the
+// rpy -> quaternion -> matrix path (1e-16) and of the inertia sums (1e-19 kg m^2). 1e-9 is far
+// above that and far below any modelling difference (the smallest inertia entry is 1.8e-4).
+constexpr double kTol = 1e-9;
+
+void expectIso(const Iso3& a, const Iso3& b, const std::string& what) {
+  EXPECT_LT((a.matrix() - b.matrix()).cwiseAbs().maxCoeff(), kTol) << what;
+}
+
+TEST(UrdfLoader, ShippedArmMatchesFixture) {
+  std::string err;
+  const auto d = loadArm(assetDir() + "/arms/ddarm2.urdf", "ft_sensor", "tool_tip", err);
+  ASSERT_TRUE(d) << err;
+  const auto f = forcelab::testing::ddArmDescription();
+  EXPECT_EQ(d->name, "ddarm2");
+  EXPECT_EQ(d->base_link, "base_link");
+  EXPECT_EQ(d->sensor_frame, "ft_sensor");
+  EXPECT_EQ(d->tool_frame, "tool_tip");
+  for (int i = 0; i < 6; ++i) {
+    const auto& a = d->joints[i];
+    const auto& b = f.joints[i];
+    SCOPED_TRACE(b.name);
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.child_link, b.child_link);
+    expectIso(a.origin, b.origin, "origin");
+    EXPECT_LT((a.axis - b.axis).norm(), kTol);
+    EXPECT_NEAR(a.lower, b.lower, kTol);
+    EXPECT_NEAR(a.upper, b.upper, kTol);
+    EXPECT_NEAR(a.effort, b.effort, kTol);
+    EXPECT_NEAR(a.velocity, b.velocity, kTol);
+    EXPECT_EQ(a.damping, 0.0);
+    EXPECT_EQ(a.friction, 0.0);
+    EXPECT_NEAR(a.inertial.mass, b.inertial.mass, kTol);
+    EXPECT_LT((a.inertial.com - b.inertial.com).norm(), kTol);
+    EXPECT_LT((a.inertial.inertia - b.inertial.inertia).cwiseAbs().maxCoeff(), kTol);
+    EXPECT_FALSE(a.visuals.empty()) << "every link is drawn";
+  }
+  expectIso(d->link6_to_sensor, f.link6_to_sensor, "link6_to_sensor");
+  expectIso(d->sensor_to_tool, f.sensor_to_tool, "sensor_to_tool");
+  EXPECT_NEAR(d->tool.mass, 0.57, kTol);  // the paper's end effector
+  EXPECT_LT((d->tool.com - Vec3(0, 0, 0.041)).norm(), kTol);
+  EXPECT_LT((d->tool.inertia - f.tool.inertia).cwiseAbs().maxCoeff(), kTol);
+  EXPECT_EQ(d->tool_collision.kind, forcelab::control::Shape::Kind::kSphere);
+  EXPECT_NEAR(d->tool_collision.size.x(), 0.015, kTol);
+  expectIso(d->tool_collision.origin, f.tool_collision.origin, "tool collision");
+  // The sphere's far point along the sensor z axis is the tool point.
+  EXPECT_NEAR(d->tool_collision.origin.translation().z() + d->tool_collision.size.x(),
+              d->sensor_to_tool.translation().z(), kTol);
+  EXPECT_FALSE(d->tool_visuals.empty());
+  EXPECT_FALSE(d->base_visuals.empty());
+  // Distinct colours per moving link, so the drawing tells them apart.
+  for (int i = 1; i < 6; ++i)
+    EXPECT_NE(d->joints[i].visuals[0].rgba, d->joints[i - 1].visuals[0].rgba) << i;
+}
+
+// A small arm written as text: six revolute joints with fixed links wherever a test wants them.
+struct Arm {
+  std::string joint_type[6] = {"revolute", "revolute", "revolute",
+                               "revolute", "revolute", "revolute"};
+  std::string link_inertial[6];  // empty: a default box inertial
+  std::string extra;             // inserted before </robot>
+  std::string sensor_joint_origin = R"(<origin xyz="0.1 0 0" rpy="0 1.5707963267948966 0"/>)";
+  std::string tool_collision = R"(<collision><origin xyz="0 0 0.085"/>
+      <geometry><sphere radius="0.015"/></geometry></collision>)";
+  std::string limit = R"(<limit lower="-3" upper="3" effort="50" velocity="5"/>)";
+  bool sensor_after_tool = false;
+
+  [[nodiscard]] std::string xml() const {
+    std::string s = "<?xml version=\"1.0\"?>\n<robot name=\"t\">\n<link name=\"base_link\"/>\n";
+    std::string parent = "base_link";
+    for (int i = 0; i < 6; ++i) {
+      const std::string l = "link" + std::to_string(i + 1);
+      s += "<joint name=\"joint" + std::to_string(i + 1) + "\" type=\"" + joint_type[i] +
+           "\"><parent link=\"" + parent + "\"/><child link=\"" + l +
+           "\"/><origin xyz=\"0 0 0.2\"/><axis xyz=\"0 1 0\"/>" + limit + "</joint>\n";
+      s += "<link name=\"" + l + "\">" +
+           (link_inertial[i].empty()
+                ? std::string(R"(<inertial><origin xyz="0.1 0 0"/><mass value="2"/>)"
+                              R"(<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0")"
+                              R"( izz="0.02"/></inertial>)")
+                : link_inertial[i]) +
+           "</link>\n";
+      parent = l;
+    }
+    s += "<joint name=\"sensor_joint\" type=\"fixed\"><parent link=\"link6\"/><child "
+         "link=\"ft_sensor\"/>" +
+         sensor_joint_origin + "</joint>\n<link name=\"ft_sensor\"/>\n";
+    s += "<joint name=\"tool_joint\" type=\"fixed\"><parent link=\"ft_sensor\"/><child "
+         "link=\"tool\"/></joint>\n<link name=\"tool\"><inertial><origin xyz=\"0 0 0.04\"/><mass "
+         "value=\"0.5\"/><inertia ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.001\" iyz=\"0\" "
+         "izz=\"0.0005\"/></inertial>" +
+         tool_collision + "</link>\n";
+    s += "<joint name=\"tip_joint\" type=\"fixed\"><parent link=\"tool\"/><child "
+         "link=\"tool_tip\"/><origin xyz=\"0 0 0.1\"/></joint>\n<link name=\"tool_tip\"/>\n";
+    s += extra + "</robot>\n";
+    return s;
+  }
+};
+
+std::string loadError(const std::string& xml, const std::string& sensor = "ft_sensor",
+                      const std::string& tool = "tool_tip") {
+  std::string err;
+  const auto d = loadArmText(xml, "bad.urdf", sensor, tool, err);
+  EXPECT_FALSE(d) << "accepted: " << xml;
+  EXPECT_EQ(err.find('\n'), std::string::npos) << "one line: " << err;
+  EXPECT_EQ(err.rfind("bad.urdf: ", 0), 0u) << "names the file: " << err;
+  return err;
+}
+
+TEST(UrdfLoader, SmallArmLoads) {
+  std::string err;
+  const auto d = loadArmText(Arm{}.xml(), "good.urdf", "ft_sensor", "tool_tip", err);
+  ASSERT_TRUE(d) << err;
+  EXPECT_NEAR(d->tool.mass, 0.5, 1e-12);
+  EXPECT_NEAR(d->joints[2].effort, 50, 1e-12);
+}
+
+TEST(UrdfLoader, FixedLinksMergeWithParallelAxisAndRotation) {
+  // A 1 kg box hung on link 3 through a fixed joint 0.3 m along x, rotated 90 deg about z. The
+  // merged link must have the combined mass, the mass-weighted centre, and the inertia of both
+  // bodies about it (parallel-axis theorem with the rotated box inertia).
+  Arm a;
+  a.extra = R"(<joint name="bracket_joint" type="fixed"><parent link="link3"/>
+    <child link="bracket"/><origin xyz="0.3 0 0" rpy="0 0 1.5707963267948966"/></joint>
+    <link name="bracket"><inertial><origin xyz="0 0 0"/><mass value="1"/>
+    <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.004" iyz="0" izz="0.009"/></inertial>
+    <visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual></link>)";
+  // bracket is off the chain (a branch from link3): ignored.
+  std::string err;
+  auto d = loadArmText(a.xml(), "t.urdf", "ft_sensor", "tool_tip", err);
+  ASSERT_TRUE(d) << err;
+  EXPECT_NEAR(d->joints[2].inertial.mass, 2.0, 1e-12) << "an off-chain branch is ignored";
+
+  // Now put a fixed link *on* the chain between link 3 and joint 4.
+  std::string x = Arm{}.xml();
+  const std::string from = R"(<joint name="joint4" type="revolute"><parent link="link3"/>)";
+  const std::string to = R"(<joint name="mid" type="fixed"><parent link="link3"/>
+    <child link="mid"/><origin xyz="0.3 0 0" rpy="0 0 1.5707963267948966"/></joint>
+    <link name="mid"><inertial><origin xyz="0 0 0"/><mass value="1"/>
+    <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.004" iyz="0" izz="0.009"/></inertial>
+    <visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual></link>
+    <joint name="joint4" type="revolute"><parent link="mid"/>)";
+  ASSERT_NE(x.find(from), std::string::npos);
+  x.replace(x.find(from), from.size(), to);
+  d = loadArmText(x, "t.urdf", "ft_sensor", "tool_tip", err);
+  ASSERT_TRUE(d) << err;
+  const auto& in = d->joints[2].inertial;
+  EXPECT_NEAR(in.mass, 3.0, 1e-12);
+  // Centre: (2 kg at x = 0.1, 1 kg at x = 0.3) -> x = 0.5/3.
+  EXPECT_LT((in.com - Vec3(0.5 / 3, 0, 0)).norm(), 1e-12);
+  // Box rotated 90 deg about z: ixx <-> iyy. Link: diag(0.01, 0.02, 0.02) at x = 0.1.
+  const double d1 = 0.1 - 0.5 / 3, d2 = 0.3 - 0.5 / 3;
+  const double shift = 2 * d1 * d1 + 1 * d2 * d2;
+  EXPECT_NEAR(in.inertia(0, 0), 0.01 + 0.004, 1e-12);
+  EXPECT_NEAR(in.inertia(1, 1), 0.02 + 0.001 + shift, 1e-12);
+  EXPECT_NEAR(in.inertia(2, 2), 0.02 + 0.009 + shift, 1e-12);
+  EXPECT_NEAR(in.inertia(0, 1), 0.0, 1e-12);
+  // Joint 4's origin is now in link 3's frame: 0.3 along x, then the rotation, then 0.2 along z.
+  EXPECT_LT((d->joints[3].origin.translation() - Vec3(0.3, 0, 0.2)).norm(), 1e-12);
+  EXPECT_NEAR(d->joints[3].origin.linear()(1, 0), 1.0, 1e-12);
+  // The merged link's visual is kept with its transform.
+  ASSERT_EQ(d->joints[2].visuals.size(), 1u);
+  EXPECT_LT((d->joints[2].visuals[0].origin.translation() - Vec3(0.3, 0, 0)).norm(), 1e-12);
+}
+
+TEST(UrdfLoader, MissingFile) {
+  std::string err;
+  EXPECT_FALSE(loadArm("/nonexistent/arm.urdf", "ft_sensor", "tool_tip", err));
+  EXPECT_NE(err.find("/nonexistent/arm.urdf"), std::string::npos) << err;
+  EXPECT_NE(err.find("not found"), std::string::npos) << err;
+}
+
+TEST(UrdfLoader, NotXml) {
+  const std::string e = loadError("this is not xml <<<");
+  EXPECT_NE(e.find("not a valid URDF"), std::string::npos) << e;
+  const std::string e2 = loadError("<?xml version=\"1.0\"?><notrobot/>");
+  EXPECT_NE(e2.find("not a valid URDF"), std::string::npos) << e2;
+  EXPECT_NE(loadError("").find("not a valid URDF"), std::string::npos);
+}
+
+TEST(UrdfLoader, NoSensorFrame) {
+  const std::string e = loadError(Arm{}.xml(), "wrist_ft");
+  EXPECT_NE(e.find("sensor frame"), std::string::npos) << e;
+  EXPECT_NE(e.find("wrist_ft"), std::string::npos) << e;
+}
+
+TEST(UrdfLoader, NoToolFrame) {
+  const std::string e = loadError(Arm{}.xml(), "ft_sensor", "gripper");
+  EXPECT_NE(e.find("'gripper'"), std::string::npos) << e;
+}
+
+TEST(UrdfLoader, WrongNumberOfMovingJoints) {
+  Arm a;
+  a.joint_type[4] = "fixed";
+  const std::string e = loadError(a.xml());
+  EXPECT_NE(e.find("found 5 revolute/continuous joints"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed exactly 6"), std::string::npos) << e;
+  // Sensor frame before joint 6 -> only 3 moving joints before it.
+  const std::string e2 = loadError(Arm{}.xml(), "link3");
+  EXPECT_NE(e2.find("found 3 revolute"), std::string::npos) << e2;
+}
+
+TEST(UrdfLoader, ContinuousJointAccepted) {
+  Arm a;
+  a.joint_type[5] = "continuous";
+  std::string err;
+  const auto d = loadArmText(a.xml(), "t.urdf", "ft_sensor", "tool_tip", err);
+  ASSERT_TRUE(d) << err;
+  EXPECT_TRUE(std::isinf(d->joints[5].upper));
+}
+
+TEST(UrdfLoader, PrismaticJoint) {
+  Arm a;
+  a.joint_type[2] = "prismatic";
+  const std::string e = loadError(a.xml());
+  EXPECT_NE(e.find("joint 'joint3'"), std::string::npos) << e;
+  EXPECT_NE(e.find("found type prismatic"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed revolute, continuous or fixed"), std::string::npos) << e;
+}
+
+TEST(UrdfLoader, MissingInertialOnMovingLink) {
+  Arm a;
+  a.link_inertial[3] = "<visual><geometry><sphere radius=\"0.1\"/></geometry></visual>";
+  const std::string e = loadError(a.xml());
+  EXPECT_NE(e.find("link 'link4'"), std::string::npos) << e;
+  EXPECT_NE(e.find("no <inertial>"), std::string::npos) << e;
+}
+
+TEST(UrdfLoader, NonPositiveMass) {
+  Arm a;
+  a.link_inertial[1] =
+      R"(<inertial><mass value="0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)";
+  const std::string e = loadError(a.xml());
+  EXPECT_NE(e.find("link 'link2'"), std::string::npos) << e;
+  EXPECT_NE(e.find("found mass 0"), std::string::npos) << e;
+  a.link_inertial[1] =
+      R"(<inertial><mass value="-2"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)";
+  const std::string e2 = loadError(a.xml());
+  EXPECT_NE(e2.find("mass -2"), std::string::npos) << e2;
+}
+
+TEST(UrdfLoader, NonFiniteNumbers) {
+  // urdfdom logs "not a float" for nan and out-of-range numbers and carries on with the element
+  // dropped; the loader refuses the file and quotes urdfdom's reason.
+  Arm a;
+  a.link_inertial[0] =
+      R"(<inertial><mass value="nan"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)";
+  std::string e = loadError(a.xml());
+  EXPECT_NE(e.find("mass [nan] is not a float"), std::string::npos) << e;
+  Arm b;
+  b.sensor_joint_origin = R"(<origin xyz="1e999 0 0"/>)";
+  e = loadError(b.xml());
+  EXPECT_NE(e.find("1e999"), std::string::npos) << e;
+  Arm c;
+  c.limit = R"(<limit lower="-3" upper="3" effort="inf" velocity="5"/>)";
+  e = loadError(c.xml());
+  EXPECT_TRUE(e.find("non-finite") != std::string::npos || e.find("inf") != std::string::npos) << e;
+}
+
+TEST(UrdfLoader, BadInertiaAndLimits) {
+  Arm a;
+  a.link_inertial[2] =
+      R"(<inertial><mass value="1"/><inertia ixx="-0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)";
+  std::string e = loadError(a.xml());
+  EXPECT_NE(e.find("link 'link3'"), std::string::npos) << e;
+  EXPECT_NE(e.find("positive semi-definite"), std::string::npos) << e;
+  Arm b;
+  b.limit = R"(<limit lower="-3" upper="3" effort="0" velocity="5"/>)";
+  e = loadError(b.xml());
+  EXPECT_NE(e.find("joint 'joint1' <limit>"), std::string::npos) << e;
+  EXPECT_NE(e.find("effort > 0"), std::string::npos) << e;
+}
+
+TEST(UrdfLoader, ToolFrameNotAfterSensor) {
+  // Tool frame before the sensor on the chain.
+  std::string e = loadError(Arm{}.xml(), "ft_sensor", "link5");
+  EXPECT_NE(e.find("tool frame 'link5'"), std::string::npos) << e;
+  EXPECT_NE(e.find("before the sensor frame"), std::string::npos) << e;
+  // Tool frame equal to the sensor frame.
+  e = loadError(Arm{}.xml(), "ft_sensor", "ft_sensor");
+  EXPECT_NE(e.find("sensor frame itself"), std::string::npos) << e;
+}
+
+TEST(UrdfLoader, MovingJointAfterSensor) {
+  std::string x = Arm{}.xml();
+  const std::string from = R"(name="tool_joint" type="fixed")";
+  x.replace(x.find(from), from.size(), R"(name="tool_joint" type="revolute")");
+  x.replace(x.find(R"(<child link="tool"/>)"), std::string(R"(<child link="tool"/>)").size(),
+            R"(<child link="tool"/><limit lower="-1" upper="1" effort="5" velocity="1"/>)");
+  const std::string e = loadError(x);
+  EXPECT_NE(e.find("joint 'tool_joint'"), std::string::npos) << e;
+  EXPECT_NE(e.find("after the sensor frame"), std::string::npos) << e;
+}
+
+TEST(UrdfLoader, NoToolCollision) {
+  Arm a;
+  a.tool_collision = "";
+  const std::string e = loadError(a.xml());
+  EXPECT_NE(e.find("no <collision> sphere"), std::string::npos) << e;
+}
+
+TEST(UrdfLoader, FromTempFile) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "forcelab_test_urdf";
+  fs::create_directories(dir);
+  Arm a;
+  a.joint_type[0] = "floating";
+  const fs::path p = dir / "floating.urdf";
+  std::ofstream(p) << a.xml();
+  std::string err;
+  EXPECT_FALSE(loadArm(p.string(), "ft_sensor", "tool_tip", err));
+  EXPECT_EQ(err.rfind(p.string() + ": ", 0), 0u) << err;
+  EXPECT_NE(err.find("joint 'joint1'"), std::string::npos) << err;
+  EXPECT_NE(err.find("floating"), std::string::npos) << err;
+  fs::remove_all(dir);
+}
+
+}  // namespace
