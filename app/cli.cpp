@@ -48,10 +48,11 @@ void printVec(const control::Vec6& v) {
 }
 
 int listControllers() {
-  std::printf("forcelab strategies (Volpe & Khosla). Gains take a scalar or a list of six, per task "
-              "axis x y z rx ry rz\n(per joint for joint-space laws). Defaults are stable on "
-              "forcelab's DD Arm II model; the paper's\nvalues, tuned on the real arm, stay within "
-              "range for those who want to see them fail.\n\n");
+  std::printf(
+      "forcelab strategies (Volpe & Khosla). Gains take a scalar or a list of six, per task "
+      "axis x y z rx ry rz\n(per joint for joint-space laws). Defaults are stable on "
+      "forcelab's DD Arm II model; the paper's\nvalues, tuned on the real arm, stay within "
+      "range for those who want to see them fail.\n\n");
   for (const auto& s : control::strategies()) {
     std::printf("%s  (eq. %.*s)  %.*s\n", std::string(s.type).c_str(),
                 static_cast<int>(s.equation.size()), s.equation.data(),
@@ -62,7 +63,8 @@ int listControllers() {
       std::printf(" default ");
       printVec(p.def);
       std::printf("  range [%g, %g]", p.min, p.max);
-      if (!p.unit.empty()) std::printf("  unit %.*s", static_cast<int>(p.unit.size()), p.unit.data());
+      if (!p.unit.empty())
+        std::printf("  unit %.*s", static_cast<int>(p.unit.size()), p.unit.data());
       if (!p.rot_unit.empty() && p.rot_unit != p.unit)
         std::printf(" (rotational: %.*s)", static_cast<int>(p.rot_unit.size()), p.rot_unit.data());
       std::printf("\n        %.*s\n", static_cast<int>(p.doc.size()), p.doc.data());

@@ -35,7 +35,9 @@ bool runRealtime(Simulation& sim, std::string& err) {
     sim.recordCycleTime(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
     return !sim.finished();
   };
-  auto watchdog = [&sim](std::uint64_t) { sim.stack().tripSafety(control::SafetyReason::kWatchdog); };
+  auto watchdog = [&sim](std::uint64_t) {
+    sim.stack().tripSafety(control::SafetyReason::kWatchdog);
+  };
   if (!th.start(work, watchdog, err)) return false;
   th.join();
   sim.stats().overruns = static_cast<long>(th.stats().overruns.load());
@@ -79,8 +81,7 @@ int runHeadless(const Scenario& sc, const Options& o) {
   }
   if (sim->stats().safety) {
     std::fprintf(stderr, "forcelab: safety stop: %s (t = %.3f s)\n",
-                 std::string(control::safetyReasonName(*sim->stats().safety)).c_str(),
-                 sim->time());
+                 std::string(control::safetyReasonName(*sim->stats().safety)).c_str(), sim->time());
     return 3;
   }
   return 0;

@@ -35,8 +35,8 @@ void names(std::string& out, const char* base) {
 
 std::string RunLog::header() {
   std::string h = "t";
-  for (const char* n : {"RefForc", "MezForc", "Filter_Forc", "Fdot", "MezXVel", "MezP", "SHybrid",
-                        "TrueForc"})
+  for (const char* n :
+       {"RefForc", "MezForc", "Filter_Forc", "Fdot", "MezXVel", "MezP", "SHybrid", "TrueForc"})
     names(h, n);
   h += ",contact,controller";
   names(h, "Tau");

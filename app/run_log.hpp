@@ -13,7 +13,7 @@ namespace forcelab::app {
 struct LogRow {
   double t;
   control::Vec6 ref_forc, mez_forc, filter_forc, fdot, mez_xvel, mez_p, true_forc, tau, ref_p;
-  std::uint8_t shybrid;   // bit i: axis i in force mode
+  std::uint8_t shybrid;  // bit i: axis i in force mode
   bool contact;
   std::uint8_t controller;  // index into the run's controller-name table
   std::uint8_t safety;      // control::SafetyReason

@@ -16,7 +16,8 @@ namespace {
 
 physics::SurfaceSpec surfaceSpec(const SurfaceConfig& s) {
   physics::SurfaceSpec p;
-  p.kind = s.type == "wall" ? physics::SurfaceSpec::Kind::kWall : physics::SurfaceSpec::Kind::kTable;
+  p.kind =
+      s.type == "wall" ? physics::SurfaceSpec::Kind::kWall : physics::SurfaceSpec::Kind::kTable;
   p.stiffness = s.stiffness;
   p.damping = s.damping;
   p.friction = s.friction;
@@ -124,8 +125,7 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   cfg.from_force = sc.hybrid.from_force;
   cfg.bidirectional = sc.hybrid.bidirectional;
   cfg.drop = sc.sensor.drop;
-  cfg.teleop = {sc.teleop.max_speed, sc.teleop.max_turn, sc.teleop.max_force,
-                sc.teleop.max_torque};
+  cfg.teleop = {sc.teleop.max_speed, sc.teleop.max_turn, sc.teleop.max_force, sc.teleop.max_torque};
   cfg.safety.torque_limit = wc.actuator.torque_limit;
   cfg.safety.max_force = sc.safety.max_force;
   cfg.safety.max_speed = sc.safety.max_speed;
@@ -196,7 +196,7 @@ void Simulation::powerUp() {
   // The arm powers up on its joint brakes (the plant's hardware, not the controller): the sensor
   // is zeroed at rest before control starts, as on the real arm. Without this the start-up bias
   // would include the tool's inertial force while the arm accelerates.
-  constexpr double kBrakeTime = 0.1;  // s
+  constexpr double kBrakeTime = 0.1;                                       // s
   const Vec6 kb = (Vec6() << 8000, 8000, 4000, 400, 400, 200).finished();  // N m/rad
   const Vec6 db = (Vec6() << 200, 200, 100, 5, 5, 2).finished();           // N m s/rad
   const Vec6 q0 = sc_.arm.q0;
@@ -242,17 +242,19 @@ Vec6 Simulation::scriptDeflection(double t) const noexcept {
   return d;
 }
 
-std::unique_ptr<control::Strategy> Simulation::switchStrategy(std::unique_ptr<control::Strategy> s,
-                                                              const control::StrategyInfo* info,
-                                                              const control::ParamValues& p) noexcept {
+std::unique_ptr<control::Strategy> Simulation::switchStrategy(
+    std::unique_ptr<control::Strategy> s, const control::StrategyInfo* info,
+    const control::ParamValues& p) noexcept {
   return stack_.swapStrategy(std::move(s), info, p);
 }
 
 void Simulation::applyEvent(PreparedEvent& e) noexcept {
   if (e.strategy) {
     auto old = stack_.swapStrategy(std::move(e.strategy), e.info, e.params);
-    if (retired_.size() < retired_.capacity()) retired_.push_back(std::move(old));
-    else old.release();  // cannot happen: capacity covers every event; never free in the cycle
+    if (retired_.size() < retired_.capacity())
+      retired_.push_back(std::move(old));
+    else
+      old.release();  // cannot happen: capacity covers every event; never free in the cycle
     active_name_ = static_cast<std::uint8_t>(e.name_index);
   } else if (!e.ev.gains.empty()) {
     stack_.setParams(e.params);
@@ -341,15 +343,18 @@ std::string Simulation::summaryJson() const {
   std::vector<float> us = stats_.cycle_us;
   double p99 = 0;
   if (!us.empty()) {
-    const size_t k = std::min(us.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(us.size())));
+    const size_t k =
+        std::min(us.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(us.size())));
     std::nth_element(us.begin(), us.begin() + static_cast<long>(k), us.end());
     p99 = us[k];
   }
-  j["cycle_us"] = {{"mean", stats_.cycles ? stats_.cycle_us_sum / static_cast<double>(stats_.cycles) : 0.0},
-                   {"p99", p99},
-                   {"max", stats_.cycle_us_max}};
+  j["cycle_us"] = {
+      {"mean", stats_.cycles ? stats_.cycle_us_sum / static_cast<double>(stats_.cycles) : 0.0},
+      {"p99", p99},
+      {"max", stats_.cycle_us_max}};
   j["wall_s"] = stats_.wall_s;
-  j["realtime_factor"] = stats_.wall_s > 0 ? (static_cast<double>(stats_.cycles) * dt_) / stats_.wall_s : 0.0;
+  j["realtime_factor"] =
+      stats_.wall_s > 0 ? (static_cast<double>(stats_.cycles) * dt_) / stats_.wall_s : 0.0;
   j["mode_switches"] = stats_.mode_switches;
   j["contact_losses"] = stats_.contact_losses;
   j["max_force"] = stats_.max_force;
@@ -363,7 +368,9 @@ std::string Simulation::summaryJson() const {
   j["sensor_sets"] = {{"received", stack_.sensor().received()},
                       {"accepted", stack_.sensor().accepted()}};
   const auto& f = stack_.state().f_m;
-  j["final"] = {{"t", t_}, {"MezForc_z", f[2]}, {"TrueForc_z", world_->truth().contact_wrench_task[2]},
+  j["final"] = {{"t", t_},
+                {"MezForc_z", f[2]},
+                {"TrueForc_z", world_->truth().contact_wrench_task[2]},
                 {"contact", world_->truth().contact}};
   j["log_rows"] = log_.rows().size();
   return j.dump(2) + "\n";

@@ -38,10 +38,10 @@ struct RunStats {
   long cycles = 0;
   long overruns = 0;
   double cycle_us_sum = 0, cycle_us_max = 0;
-  std::vector<float> cycle_us;   // preallocated, one per cycle
+  std::vector<float> cycle_us;  // preallocated, one per cycle
   long mode_switches = 0;
   long contact_losses = 0;
-  double max_force = 0;          // N, largest true contact force norm
+  double max_force = 0;  // N, largest true contact force norm
   bool had_contact = false;
   std::optional<control::SafetyReason> safety;
   double wall_s = 0;
@@ -97,9 +97,9 @@ class Simulation {
   Simulation() = default;
   struct PreparedEvent {
     Event ev;
-    std::unique_ptr<control::Strategy> strategy;   // built before the run
+    std::unique_ptr<control::Strategy> strategy;  // built before the run
     const control::StrategyInfo* info = nullptr;
-    control::ParamValues params;                   // for a strategy switch or a gain change
+    control::ParamValues params;  // for a strategy switch or a gain change
     int name_index = 0;
   };
   void applyEvent(PreparedEvent& e) noexcept;

@@ -12,16 +12,16 @@ namespace forcelab::control {
 
 /// Rigid-body inertia of a link, expressed in the link's own frame.
 struct Inertial {
-  double mass = 0.0;             // kg
-  Vec3 com = Vec3::Zero();       // m, centre of mass in the link frame
-  Mat3 inertia = Mat3::Zero();   // kg m^2, about the centre of mass, axes of the link frame
+  double mass = 0.0;            // kg
+  Vec3 com = Vec3::Zero();      // m, centre of mass in the link frame
+  Mat3 inertia = Mat3::Zero();  // kg m^2, about the centre of mass, axes of the link frame
 };
 
 /// Simple shapes, enough to draw a link and collide a tool.
 struct Shape {
   enum class Kind { kNone, kBox, kCylinder, kSphere } kind = Kind::kNone;
-  Vec3 size = Vec3::Zero();   // box: full extents; cylinder: (radius, length, 0) along local z;
-                              // sphere: (radius, 0, 0)
+  Vec3 size = Vec3::Zero();  // box: full extents; cylinder: (radius, length, 0) along local z;
+                             // sphere: (radius, 0, 0)
   Iso3 origin = Iso3::Identity();  // in the link frame
   std::array<float, 4> rgba = {0.7f, 0.7f, 0.7f, 1.0f};
 };
@@ -37,8 +37,8 @@ struct JointDesc {
   double velocity = 0.0;                     // rad/s, URDF limit
   double damping = 0.0;                      // N m s/rad, URDF dynamics (viscous)
   double friction = 0.0;                     // N m, URDF dynamics (Coulomb)
-  Inertial inertial;   // the child link, with every fixed-joint link up to the sensor merged in
-  std::vector<Shape> visuals;   // drawn shapes of the child link (and merged fixed links)
+  Inertial inertial;  // the child link, with every fixed-joint link up to the sensor merged in
+  std::vector<Shape> visuals;  // drawn shapes of the child link (and merged fixed links)
 };
 
 /// A six-joint serial arm with a wrist force sensor and an end effector beyond it.
@@ -48,16 +48,16 @@ struct JointDesc {
 /// what sgtoft's weight compensation (paper eq. 28-33) removes from the reading.
 struct ArmDescription {
   std::string name;
-  std::string source;   // file it came from (for messages)
+  std::string source;  // file it came from (for messages)
   std::string base_link;
   std::array<JointDesc, kJoints> joints;
   std::vector<Shape> base_visuals;
 
-  Iso3 link6_to_sensor = Iso3::Identity();   // link 6 frame -> sensor frame
-  Iso3 sensor_to_tool = Iso3::Identity();    // sensor frame -> tool point (the tip)
-  Inertial tool;                 // end effector, in the sensor frame
-  Shape tool_collision;          // in the sensor frame; a sphere whose far point is the tool point
-  std::vector<Shape> tool_visuals;   // in the sensor frame
+  Iso3 link6_to_sensor = Iso3::Identity();  // link 6 frame -> sensor frame
+  Iso3 sensor_to_tool = Iso3::Identity();   // sensor frame -> tool point (the tip)
+  Inertial tool;                            // end effector, in the sensor frame
+  Shape tool_collision;  // in the sensor frame; a sphere whose far point is the tool point
+  std::vector<Shape> tool_visuals;  // in the sensor frame
   std::string sensor_frame = "ft_sensor";
   std::string tool_frame = "tool_tip";
 };

@@ -10,7 +10,8 @@ namespace forcelab::control {
 
 std::string ControlStack::configure(const ArmModel* model, const StackConfig& cfg) {
   if (model == nullptr) return "no arm model";
-  if (!(cfg.control_rate > 0) || !std::isfinite(cfg.control_rate)) return "control rate must be > 0";
+  if (!(cfg.control_rate > 0) || !std::isfinite(cfg.control_rate))
+    return "control rate must be > 0";
   if (!(cfg.interpolator_rate > 0) || cfg.interpolator_rate > cfg.control_rate)
     return "interpolator rate must be in (0, control rate]";
   if (std::string e = interp_.configure(cfg.joystick_rate, cfg.interpolator_rate); !e.empty())

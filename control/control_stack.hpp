@@ -25,7 +25,7 @@ struct StackConfig {
   std::array<bool, kAxes> force_axes = {false, false, true, false, false, false};
   double to_force = 2.0, from_force = 1.0;
   bool bidirectional = true;
-  int drop = 4;   // ignore one of every `drop` strain-gauge sets (0: none)
+  int drop = 4;  // ignore one of every `drop` strain-gauge sets (0: none)
   TeleopScale teleop;
   SafetyLimits safety;
   Iso3 world_to_task = Iso3::Identity();
@@ -59,11 +59,11 @@ class ForceSensorPort {
 
 /// Everything the cycle produced, for the log, the plots and the actuators.
 struct CycleResult {
-  Vec6 tau = Vec6::Zero();          // to the motors (after the safety filter)
-  Vec6 tau_strategy = Vec6::Zero(); // before the safety filter
+  Vec6 tau = Vec6::Zero();           // to the motors (after the safety filter)
+  Vec6 tau_strategy = Vec6::Zero();  // before the safety filter
   SafetyReason safety = SafetyReason::kNone;
-  unsigned to_force_mask = 0;       // axes that switched to force this cycle
-  bool interp_tick = false;         // the 150 Hz process ran this cycle
+  unsigned to_force_mask = 0;  // axes that switched to force this cycle
+  bool interp_tick = false;    // the 150 Hz process ran this cycle
 };
 
 /// Per-routine cycle time accumulators (the paper's Figure 3, live).

@@ -17,13 +17,24 @@ Vec6 taskWrenchOf(const CycleState& s, ArmData& d, const Vec6& tau) {
 }
 
 ParamSpec kvSpec() {
-  return {"Kv", "N s/m", "N m s/rad", (Vec6() << 60, 60, 200, 2, 2, 2).finished(), 0, 5000,
-          "active damping on force axes and velocity gain on free axes (eq. 1-6, 25); paper used 10 "
-          "N s/m on the real arm"};
+  return {
+      "Kv",
+      "N s/m",
+      "N m s/rad",
+      (Vec6() << 60, 60, 200, 2, 2, 2).finished(),
+      0,
+      5000,
+      "active damping on force axes and velocity gain on free axes (eq. 1-6, 25); paper used 10 "
+      "N s/m on the real arm"};
 }
 
 ParamSpec kpSpec() {
-  return {"Kp", "N/m", "N m/rad", (Vec6() << 1500, 1500, 1500, 40, 40, 40).finished(), 0, 1e5,
+  return {"Kp",
+          "N/m",
+          "N m/rad",
+          (Vec6() << 1500, 1500, 1500, 40, 40, 40).finished(),
+          0,
+          1e5,
           "position stiffness on free (position-controlled) axes (eq. 25)"};
 }
 

@@ -1,6 +1,6 @@
 // The hybrid position/force framework shared by every explicit force law (paper sections 2.1, 4.2,
-// 6.4): on force-controlled task axes a force law, on free axes first-order impedance (Cartesian PD,
-// eq. 25), joint torques through the Jacobian transpose plus gravity compensation.
+// 6.4): on force-controlled task axes a force law, on free axes first-order impedance (Cartesian
+// PD, eq. 25), joint torques through the Jacobian transpose plus gravity compensation.
 #pragma once
 
 #include "control/arm_model.hpp"

@@ -7,13 +7,20 @@ namespace forcelab::control {
 
 std::string_view safetyReasonName(SafetyReason r) {
   switch (r) {
-    case SafetyReason::kNone: return "none";
-    case SafetyReason::kNonFinite: return "non-finite torque command";
-    case SafetyReason::kForceLimit: return "contact force limit";
-    case SafetyReason::kSpeedLimit: return "tool speed limit";
-    case SafetyReason::kSingularity: return "singular Jacobian";
-    case SafetyReason::kWatchdog: return "control-cycle overrun watchdog";
-    case SafetyReason::kOperator: return "operator stop";
+    case SafetyReason::kNone:
+      return "none";
+    case SafetyReason::kNonFinite:
+      return "non-finite torque command";
+    case SafetyReason::kForceLimit:
+      return "contact force limit";
+    case SafetyReason::kSpeedLimit:
+      return "tool speed limit";
+    case SafetyReason::kSingularity:
+      return "singular Jacobian";
+    case SafetyReason::kWatchdog:
+      return "control-cycle overrun watchdog";
+    case SafetyReason::kOperator:
+      return "operator stop";
   }
   return "unknown";
 }

@@ -1,8 +1,8 @@
 // The safety filter after every strategy (libfranka's rule): what reaches the motors is finite,
 // within the torque limits (the paper's to320s check) and the torque rate limit; a contact force or
-// tool speed beyond its limit, or a non-finite command, is a safety stop. A stop holds the arm where
-// it is (gravity compensation plus a joint-space PD on the pose at the stop) until reset. A trip is
-// a value the cycle returns, never an exception.
+// tool speed beyond its limit, or a non-finite command, is a safety stop. A stop holds the arm
+// where it is (gravity compensation plus a joint-space PD on the pose at the stop) until reset. A
+// trip is a value the cycle returns, never an exception.
 #pragma once
 
 #include <string_view>
@@ -14,12 +14,12 @@ namespace forcelab::control {
 
 enum class SafetyReason : std::uint8_t {
   kNone = 0,
-  kNonFinite,     // the strategy commanded NaN or infinity
-  kForceLimit,    // measured contact force above max_force
-  kSpeedLimit,    // tool speed above max_speed
-  kSingularity,   // the Jacobian became singular
-  kWatchdog,      // consecutive control-cycle overruns (set by the real-time thread)
-  kOperator,      // stop button
+  kNonFinite,    // the strategy commanded NaN or infinity
+  kForceLimit,   // measured contact force above max_force
+  kSpeedLimit,   // tool speed above max_speed
+  kSingularity,  // the Jacobian became singular
+  kWatchdog,     // consecutive control-cycle overruns (set by the real-time thread)
+  kOperator,     // stop button
 };
 std::string_view safetyReasonName(SafetyReason r);
 
@@ -33,9 +33,9 @@ struct SafetyLimits {
 };
 
 struct SafetyInput {
-  Vec6 q, qd;          // joint angles and velocities
-  Vec6 f_m;            // measured force, task frame
-  Vec6 xd;             // tool twist, task frame
+  Vec6 q, qd;  // joint angles and velocities
+  Vec6 f_m;    // measured force, task frame
+  Vec6 xd;     // tool twist, task frame
   bool singular = false;
 };
 

@@ -14,7 +14,8 @@ class VelocityAverager {
  public:
   static constexpr int kMaxWindow = 100;
   void configure(const std::array<int, kJoints>& n, double dt) {
-    for (int j = 0; j < kJoints; ++j) n_[j] = n[j] < 1 ? 1 : (n[j] > kMaxWindow ? kMaxWindow : n[j]);
+    for (int j = 0; j < kJoints; ++j)
+      n_[j] = n[j] < 1 ? 1 : (n[j] > kMaxWindow ? kMaxWindow : n[j]);
     dt_ = dt;
     count_ = 0;
     head_ = 0;

@@ -20,7 +20,7 @@ class ImpactForce final : public HybridForceStrategy {
  private:
   Vec6 Kfp_ = Vec6::Zero(), Kfi_ = Vec6::Zero(), Kff_ = Vec6::Zero();
   double t_impact_ = 0.15, t_transition_ = 0.15;
-  Vec6 t0_ = Vec6::Zero();      // time the axis entered force control (impact)
+  Vec6 t0_ = Vec6::Zero();  // time the axis entered force control (impact)
   Vec6 integ_ = Vec6::Zero();
   std::array<bool, kAxes> integ_started_{};
 };

@@ -19,29 +19,30 @@
 namespace forcelab::control {
 
 /// Everything the cycle knows when it calls a strategy. Filled by the ControlStack each cycle from
-/// SensorReadings and the model; all task-space quantities are in the task frame, at the tool point.
+/// SensorReadings and the model; all task-space quantities are in the task frame, at the tool
+/// point.
 struct CycleState {
-  double t = 0, dt = 0;                 // s
-  Vec6 q = Vec6::Zero();                // rad (resolvers)
-  Vec6 qd = Vec6::Zero();               // rad/s, n-cycle differencing (eq. 27)
-  Iso3 pose = Iso3::Identity();         // task <- tool
-  Vec6 x = Vec6::Zero();                // MezP: position and rotation vector of the tool, task frame
-  Vec6 xd = Vec6::Zero();               // MezXVel: J qd
-  Mat6 J = Mat6::Zero();                // tool Jacobian, task frame
-  Mat6 R6 = Mat6::Identity();           // blockdiag(R_task_world, R_task_world)
-  Vec6 f_m = Vec6::Zero();              // MezForc: exerted by the tool on the environment
-  Vec6 f_filt = Vec6::Zero();           // Filter_Forc: first-order low pass (pole a)
-  Vec6 fdot = Vec6::Zero();             // Fdot: derivative of the filtered force
-  std::array<AxisMode, kAxes> mode{};   // SHybrid
+  double t = 0, dt = 0;                // s
+  Vec6 q = Vec6::Zero();               // rad (resolvers)
+  Vec6 qd = Vec6::Zero();              // rad/s, n-cycle differencing (eq. 27)
+  Iso3 pose = Iso3::Identity();        // task <- tool
+  Vec6 x = Vec6::Zero();               // MezP: position and rotation vector of the tool, task frame
+  Vec6 xd = Vec6::Zero();              // MezXVel: J qd
+  Mat6 J = Mat6::Zero();               // tool Jacobian, task frame
+  Mat6 R6 = Mat6::Identity();          // blockdiag(R_task_world, R_task_world)
+  Vec6 f_m = Vec6::Zero();             // MezForc: exerted by the tool on the environment
+  Vec6 f_filt = Vec6::Zero();          // Filter_Forc: first-order low pass (pole a)
+  Vec6 fdot = Vec6::Zero();            // Fdot: derivative of the filtered force
+  std::array<AxisMode, kAxes> mode{};  // SHybrid
   // Commands (from the interpolator, task frame)
-  Vec6 f_c = Vec6::Zero();              // RefForc
-  Iso3 pose_c = Iso3::Identity();       // commanded tool pose
-  Vec6 x_c = Vec6::Zero();              // commanded position and rotation vector
-  Vec6 xd_c = Vec6::Zero();             // commanded velocity
-  Vec6 xdd_c = Vec6::Zero();            // commanded acceleration (artificial-force feedforward)
+  Vec6 f_c = Vec6::Zero();         // RefForc
+  Iso3 pose_c = Iso3::Identity();  // commanded tool pose
+  Vec6 x_c = Vec6::Zero();         // commanded position and rotation vector
+  Vec6 xd_c = Vec6::Zero();        // commanded velocity
+  Vec6 xdd_c = Vec6::Zero();       // commanded acceleration (artificial-force feedforward)
   Vec6 q_c = Vec6::Zero(), qd_c = Vec6::Zero(), qdd_c = Vec6::Zero();  // joint-space commands
-  bool contact_event = false;           // first cycle of a position->force switch (impact start)
-  Vec6 tau_last = Vec6::Zero();         // joint torques commanded in the previous cycle
+  bool contact_event = false;    // first cycle of a position->force switch (impact start)
+  Vec6 tau_last = Vec6::Zero();  // joint torques commanded in the previous cycle
   const ArmModel* model = nullptr;
   const Iso3* world_to_task = nullptr;
 };
@@ -69,12 +70,12 @@ class Strategy {
 
 /// One registry entry per strategy.
 struct StrategyInfo {
-  std::string_view type;       // contract name: proportional, integral, ...
-  std::string_view equation;   // "1", "20/21", ...
+  std::string_view type;      // contract name: proportional, integral, ...
+  std::string_view equation;  // "1", "20/21", ...
   std::string_view title;
-  std::string_view law;        // the control law in one line
-  bool hybrid = false;         // uses the hybrid selection (force law on force axes)
-  bool joint_space = false;    // gains are per joint
+  std::string_view law;      // the control law in one line
+  bool hybrid = false;       // uses the hybrid selection (force law on force axes)
+  bool joint_space = false;  // gains are per joint
   std::vector<ParamSpec> params;
   std::unique_ptr<Strategy> (*make)();
 };

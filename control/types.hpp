@@ -26,17 +26,17 @@ enum class AxisMode : std::uint8_t { kPosition = 0, kForce = 1 };
 /// One set of the Lord sensor's eight strain-gauge readings (raw counts), stamped on the
 /// sensor's own clock.
 struct StrainGaugeSet {
-  double t = 0.0;          // s, sensor clock (simulation time of sampling)
-  std::uint64_t seq = 0;   // increments by one per set the hardware produces
+  double t = 0.0;         // s, sensor clock (simulation time of sampling)
+  std::uint64_t seq = 0;  // increments by one per set the hardware produces
   GaugeVec counts = GaugeVec::Zero();
 };
 
 /// What the controller reads from the arm's hardware each cycle: nothing a real arm lacks.
 struct SensorReadings {
-  double t = 0.0;                   // s, controller clock
-  Vec6 q = Vec6::Zero();            // rad, joint angles through the 16-bit resolvers
-  StrainGaugeSet gauges;            // newest set the force-sensor interrupt accepted
-  bool gauges_fresh = false;        // true when `gauges` arrived since the previous cycle
+  double t = 0.0;             // s, controller clock
+  Vec6 q = Vec6::Zero();      // rad, joint angles through the 16-bit resolvers
+  StrainGaugeSet gauges;      // newest set the force-sensor interrupt accepted
+  bool gauges_fresh = false;  // true when `gauges` arrived since the previous cycle
 };
 
 }  // namespace forcelab::control

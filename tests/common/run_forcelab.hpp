@@ -50,17 +50,17 @@ inline std::string readText(const std::string& path) {
 }
 
 struct RunResult {
-  int status = -1;      // exit status; -1 if killed by a signal
+  int status = -1;  // exit status; -1 if killed by a signal
   int signal = 0;
-  std::string err;      // stderr
-  std::string out;      // stdout
+  std::string err;  // stderr
+  std::string out;  // stdout
 };
 
 /// Runs forcelab with `args` (already shell-quoted as needed).
 inline RunResult runForcelab(const std::string& args, const std::string& env_prefix = "") {
   TempDir io("forcelab-io");
-  const std::string cmd = env_prefix + " '" + forcelabBin() + "' " + args + " >'" +
-                          io.file("out") + "' 2>'" + io.file("err") + "'";
+  const std::string cmd = env_prefix + " '" + forcelabBin() + "' " + args + " >'" + io.file("out") +
+                          "' 2>'" + io.file("err") + "'";
   const int rc = std::system(cmd.c_str());
   RunResult r;
   if (WIFEXITED(rc)) {
@@ -114,8 +114,8 @@ inline nlohmann::json readSummary(const std::string& path) {
 /// A scenario in a few lines: the arm line (absolute URDF path, start pose above the table) plus
 /// `body`; every other key takes its documented default.
 inline std::string scenarioText(const std::string& body) {
-  return "arm: {model: " + assetDir() + "/arms/ddarm2.urdf, q0: [0.0, -0.3688, 1.1910, 0.0, 0.7486, 0.0]}\n" +
-         body;
+  return "arm: {model: " + assetDir() +
+         "/arms/ddarm2.urdf, q0: [0.0, -0.3688, 1.1910, 0.0, 0.7486, 0.0]}\n" + body;
 }
 
 /// Writes a scenario into dir and runs it headless; the outputs land in dir/out.
