@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Builds forcelab and passes every test: the Release build with every test (GUI tests under Xvfb),
+# the tests again under AddressSanitizer + UndefinedBehaviorSanitizer, the threaded tests under
+# ThreadSanitizer, and the scenario-parser fuzzer for a fixed time from the shipped scenarios.
+# Run scripts/setup.sh first (the README's test command does both).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS=${JOBS:-2}
+FUZZ_SECONDS=${FUZZ_SECONDS:-60}
+GEN=()
+command -v ninja >/dev/null && GEN=(-G Ninja)
+step() { printf '\n=== %s\n' "$*"; }
+
+step "Release build"
+cmake -S . -B build "${GEN[@]}" -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$JOBS"
+
+step "Tests (Release)"
+run_ctest() {
+  if command -v xvfb-run >/dev/null; then
+    xvfb-run -a -s "-screen 0 1280x800x24" ctest "$@"
+  else
+    ctest "$@"
+  fi
+}
+run_ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
+
+step "AddressSanitizer + UndefinedBehaviorSanitizer"
+cmake -S . -B build-asan "${GEN[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DFORCELAB_SANITIZE="address;undefined" -DFORCELAB_BUILD_BENCH=OFF -DFORCELAB_BUILD_UI=OFF
+cmake --build build-asan -j"$JOBS"
+# The paper-findings suites run many long scenarios; under the sanitizers they only repeat the
+# Release run's physics at 3-5x the cost, so they are left to the Release run.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Slice)'
+
+step "ThreadSanitizer (threaded tests)"
+cmake -S . -B build-tsan "${GEN[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFORCELAB_SANITIZE=thread \
+  -DFORCELAB_BUILD_BENCH=OFF -DFORCELAB_BUILD_UI=OFF
+cmake --build build-tsan -j"$JOBS" --target forcelab forcelab_tests_app forcelab_tests_input
+TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan --output-on-failure --timeout 600 \
+  -R '^(SpscQueue|TripleBuffer|TelemetryRing|PeriodicThread|StopSignals|Histogram|Realtime)'
+
+step "Fuzzing the scenario parser for ${FUZZ_SECONDS} s"
+CC=clang CXX=clang++ cmake -S . -B build-fuzz "${GEN[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DFORCELAB_FUZZ=ON -DFORCELAB_BUILD_UI=OFF -DFORCELAB_BUILD_BENCH=OFF -DBUILD_TESTING=ON
+cmake --build build-fuzz -j"$JOBS" --target fuzz_scenario
+corpus=$(mktemp -d)
+cp assets/scenarios/*.yaml "$corpus"/
+[ -d tests/fuzz/corpus ] && cp tests/fuzz/corpus/* "$corpus"/ 2>/dev/null || true
+(cd build-fuzz && ./bin/fuzz_scenario -max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 \
+  -max_len=65536 "$corpus")
+rm -rf "$corpus"
+echo "fuzz: no crash in ${FUZZ_SECONDS} s"
