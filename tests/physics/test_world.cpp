@@ -425,11 +425,13 @@ TEST(PhysicsWorld, SensorReadsTheToolsInertiaInMotion) {
   Model model(cfg);
   Vec6 amp;
   amp << 4, 6, 3, 0.4, 0.4, 0.2;
-  std::array<Vec3, 3> p = {Vec3::Zero(), Vec3::Zero(),
-                           Vec3::Zero()};  // COM positions at steps n-2, n-1, n
+  // COM positions at steps n-2, n-1, n; sensor orientations and angular velocities at n-1, n.
+  std::array<Vec3, 3> p = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  std::array<Mat3, 2> R = {Mat3::Identity(), Mat3::Identity()};
+  std::array<Vec3, 2> om = {Vec3::Zero(), Vec3::Zero()};
   control::StrainGaugeSet s;
   std::uint64_t last = ~0ull;
-  double worst = 0, max_dyn = 0;
+  double worst = 0, max_dyn = 0, worst_n = 0, max_euler = 0;
   int checked = 0;
   for (int k = 0; k < static_cast<int>(0.6 * cfg.physics_rate); ++k) {
     const double ph = 2 * std::numbers::pi * 2.0 * w.time();
@@ -437,12 +439,26 @@ TEST(PhysicsWorld, SensorReadsTheToolsInertiaInMotion) {
     p[0] = p[1];
     p[1] = p[2];
     p[2] = w.truth().sensor_pose * cfg.arm.tool.com;
+    R[0] = R[1];
+    R[1] = w.truth().sensor_pose.linear();
+    om[0] = om[1];
+    const Eigen::AngleAxisd dR(Mat3(R[1] * R[0].transpose()));
+    om[1] = dR.axis() * dR.angle() / w.dt();
     if (k < 2 || !w.latestGauges(s) || s.seq == last) continue;
     last = s.seq;
     const Vec3 a = (p[2] - 2 * p[1] + p[0]) / (w.dt() * w.dt());
     const Vec3 expected = cfg.arm.tool.mass * (Vec3(0, 0, -kG) - a);
     const Vec3 f = w.truth().sensor_pose.linear() * w.truth().sensor_wrench.head<3>();
     worst = std::max(worst, (f - expected).norm());
+    // Torque about the sensor origin: r x m (g - a) minus the Euler terms I wdot + w x I w.
+    const Vec3 r = p[2] - w.truth().sensor_pose.translation();
+    const Mat3 I = R[1] * cfg.arm.tool.inertia * R[1].transpose();
+    const Vec3 wdot = (om[1] - om[0]) / w.dt();
+    const Vec3 euler = I * wdot + om[1].cross(I * om[1]);
+    const Vec3 n_expected = r.cross(expected) - euler;
+    const Vec3 n = w.truth().sensor_pose.linear() * w.truth().sensor_wrench.tail<3>();
+    worst_n = std::max(worst_n, (n - n_expected).norm());
+    max_euler = std::max(max_euler, euler.norm());
     max_dyn = std::max(max_dyn, cfg.arm.tool.mass * a.norm());
     ++checked;
   }
@@ -454,6 +470,13 @@ TEST(PhysicsWorld, SensorReadsTheToolsInertiaInMotion) {
   // the wrist), about 1%; 2% of the largest dynamic force. A sensor without the inertial term
   // would be off by the whole dynamic part (100%).
   EXPECT_LT(worst, 0.02 * max_dyn) << "largest dynamic force " << max_dyn;
+  // Same argument for the torque (2% of its dynamic scale: the moment arm, 4 cm, times the
+  // dynamic force, plus the Euler terms). Leaving out the Euler terms (up to 0.03 N m here) or the
+  // moment of the inertial force (0.09 N m) would exceed it several times.
+  EXPECT_LT(worst_n, 0.02 * (0.041 * max_dyn + max_euler)) << "worst " << worst_n;
+  std::printf(
+      "[ measured ] moving tool: sensor torque error %.2e N m (Euler term up to %.2e N m)\n",
+      worst_n, max_euler);
   std::printf(
       "[ measured ] moving tool: sensor force vs m(g - a): worst %.2e N (dynamic part up to "
       "%.2f N)\n",
