@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "app/exchange.hpp"
 #include "app/scenario.hpp"
 #include "control/interpolator.hpp"
 #include "control/types.hpp"
@@ -201,6 +202,29 @@ class JoystickReader {
   bool started_ = false;
   ReaderSample last_;
 };
+
+/// Control-thread side of a reader running on another thread: pops every queued sample and keeps
+/// the newest, with the actions of all of them OR-ed together and the last strategy selection (so
+/// a button press is never lost when several samples queued up). False when the queue was empty.
+/// Real-time safe.
+template <std::size_t N>
+bool takeNewest(SpscQueue<ReaderSample, N>& q, ReaderSample& out) noexcept {
+  ReaderSample s;
+  bool any = false;
+  std::uint32_t actions = 0;
+  int select = -1;
+  while (q.try_pop(s)) {
+    any = true;
+    actions |= s.actions;
+    if (s.select >= 0) select = s.select;
+    out = s;
+  }
+  if (any) {
+    out.actions = actions;
+    out.select = select;
+  }
+  return any;
+}
 
 /// Reader + interpolator on one clock (headless runs, tests), or the interpolator alone fed with
 /// samples from another thread. Real-time safe after construction (with a ScriptedInput source).

@@ -461,3 +461,33 @@ TEST(TeleopPathScripted, ScriptedStepIsInterpolated) {
   // The step is sampled at t = 0.5 s (reader sample 15) and reached one reader period later.
   EXPECT_NEAR(t_reached, 0.5 + 1.0 / 30 - dt, 1e-9);
 }
+
+// Samples from a reader on another thread reach the control thread through an SpscQueue; when
+// several queued up between two interpolator ticks, the newest deflection wins and no button
+// press is lost.
+TEST(TeleopPathQueued, TakeNewestKeepsEveryAction) {
+  SpscQueue<ReaderSample, 8> q;
+  ReaderSample a, b, c;
+  a.seq = 1;
+  a.actions = 1u << static_cast<int>(Action::kZeroSensor);
+  a.select = 2;
+  b.seq = 2;
+  b.actions = 1u << static_cast<int>(Action::kStop);
+  c.seq = 3;
+  c.axes[1] = 0.25;
+  c.connected = true;
+  ASSERT_TRUE(q.try_push(a) && q.try_push(b) && q.try_push(c));
+  ReaderSample out;
+  ASSERT_TRUE(takeNewest(q, out));
+  EXPECT_EQ(out.seq, 3u);
+  EXPECT_EQ(out.axes[1], 0.25);
+  EXPECT_EQ(out.select, 2);
+  EXPECT_EQ(out.actions, a.actions | b.actions);
+  EXPECT_FALSE(takeNewest(q, out));
+  Rates rates;
+  TeleopPath path(nullptr, rates);
+  ASSERT_EQ(path.error(), "");
+  for (int k = 0; k < 5; ++k) path.step(k == 0 ? &c : nullptr);
+  EXPECT_DOUBLE_EQ(path.command()[1], 0.25);
+  EXPECT_TRUE(path.connected());
+}
