@@ -61,7 +61,8 @@ TEST(PeriodicThread, RunsExactCycleCountOnAbsoluteDeadlines) {
   }
   // Skipped deadlines (after a VM stall) are accounted for: cycles + missed = last period + 1.
   EXPECT_EQ(periods[499] + 1, 500u + s.missed.load());
-  EXPECT_GE(starts[499] - starts[0], 499 * 1000000 - 1000);
+  // The last cycle starts no earlier than 499 ms after the first deadline: never ahead of time.
+  EXPECT_GE(starts[499] - t0, 499 * 1000000);
 }
 
 // 1 kHz for 0.5 s of wall time, stopped from another thread. Expected count, exactly, without a
