@@ -7,7 +7,8 @@
 #include <array>
 #include <random>
 
-#include "common/ddarm_fixture.hpp"
+// Relative: tests/bench/CMakeLists.txt puts only the project root on the include path.
+#include "../common/ddarm_fixture.hpp"
 #include "control/arm_model.hpp"
 #include "control/lord_sensor.hpp"
 #include "control/sgtoft.hpp"
