@@ -317,7 +317,16 @@ void gains(const Val& m, const control::StrategyInfo& info, std::map<std::string
     if (v.node.IsSequence() && v.node.size() == 6) {
       for (std::size_t i = 0; i < 6; ++i) value[static_cast<int>(i)] = one(v.at(i));
     } else if (v.node.IsScalar()) {
-      value.setConstant(one(v));
+      // A scalar fills every axis when the gain has one unit for all six. For a gain whose
+      // rotational axes have other units (Kv in N s/m and N m s/rad, Kp, M, C, K) a scalar sets
+      // x, y and z and leaves rx, ry, rz at their defaults: "Kv: 10" means 10 N s/m.
+      const double x = one(v);
+      if (!spec.rot_unit.empty() && spec.rot_unit != spec.unit) {
+        value = spec.def;
+        value.head<3>().setConstant(x);
+      } else {
+        value.setConstant(x);
+      }
     } else {
       char range[96];
       std::snprintf(range, sizeof range, "a number in [%g, %g]%s%s or a list of 6 of them",

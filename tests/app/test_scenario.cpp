@@ -1,5 +1,7 @@
 // The scenario parser: defaults, every key, and each class of error with its key and line.
 #include <gtest/gtest.h>
+
+#include "control/strategy.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -282,13 +284,21 @@ TEST(Scenario, ScalarFillsSix) {
   ScenarioError err;
   const auto s = parse(
       "actuator: {torque_limit: 50, friction: 0.25}\nfilters: {velocity_window: 7}\n"
-      "controller: {type: integral, gains: {Kv: 12}}\n",
+      "controller: {type: integral, gains: {Kv: 12, Kfi: 3}}\n",
       err);
   ASSERT_TRUE(s) << err.str();
   EXPECT_EQ(s->actuator.torque_limit, Vec6::Constant(50));
   EXPECT_EQ(s->actuator.friction, Vec6::Constant(0.25));
   for (int n : s->filters.velocity_window) EXPECT_EQ(n, 7);
-  EXPECT_EQ(s->controller.gains.at("Kv"), Vec6::Constant(12));
+  // Kfi has one unit on every axis: the scalar fills six.
+  EXPECT_EQ(s->controller.gains.at("Kfi"), Vec6::Constant(3));
+  // Kv is N s/m on x, y, z but N m s/rad on rx, ry, rz: a scalar sets the linear axes only and
+  // the rotational ones keep their defaults (10 N m s/rad on a wrist would be another gain).
+  const auto* info = forcelab::control::findStrategy("integral");
+  const Vec6 def = info->params[forcelab::control::paramIndex(*info, "Kv")].def;
+  const Vec6 kv = s->controller.gains.at("Kv");
+  EXPECT_EQ(kv.head<3>(), Vec6::Constant(12).head<3>());
+  EXPECT_EQ(kv.tail<3>(), def.tail<3>());
 }
 
 TEST(Scenario, MalformedYamlGivesParserLine) {
