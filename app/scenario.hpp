@@ -123,8 +123,9 @@ struct FilterConfig {
   double force_cutoff = 10;                                                // a of eq. 5/6, rad/s
 };
 
-/// A strategy and its gains, as written (values are per axis; a scalar fills all six, except for gains
-/// whose rotational axes have their own unit, where it sets x, y, z and rotational axes keep defaults).
+/// A strategy and its gains, as written (values are per axis; a scalar fills all six, except for
+/// gains whose rotational axes have their own unit, where it sets x, y, z and rotational axes keep
+/// defaults).
 struct ControllerConfig {
   std::string type = "integral";
   std::map<std::string, control::Vec6> gains;  // only the gains the file sets

@@ -1,7 +1,5 @@
 // The scenario parser: defaults, every key, and each class of error with its key and line.
 #include <gtest/gtest.h>
-
-#include "control/strategy.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -10,6 +8,7 @@
 #include <string>
 
 #include "app/scenario.hpp"
+#include "control/strategy.hpp"
 
 namespace {
 
