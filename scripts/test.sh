@@ -42,13 +42,16 @@ TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan --output-on-failure --t
   -R '^(SpscQueue|TripleBuffer|TelemetryRing|PeriodicThread|StopSignals|Histogram|Realtime)'
 
 step "Fuzzing the scenario parser for ${FUZZ_SECONDS} s"
+# The parser and everything it calls are instrumented for coverage (fuzzer-no-link) and built with
+# ASan/UBSan; the fuzz target itself links libFuzzer.
 CC=clang CXX=clang++ cmake -S . -B build-fuzz "${GEN[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DFORCELAB_FUZZ=ON -DFORCELAB_BUILD_UI=OFF -DFORCELAB_BUILD_BENCH=OFF -DBUILD_TESTING=ON
+  -DFORCELAB_FUZZ=ON -DFORCELAB_BUILD_UI=OFF -DFORCELAB_BUILD_BENCH=OFF -DBUILD_TESTING=ON \
+  -DFORCELAB_SANITIZE="address;undefined" -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link
 cmake --build build-fuzz -j"$JOBS" --target fuzz_scenario
 corpus=$(mktemp -d)
 cp assets/scenarios/*.yaml "$corpus"/
 [ -d tests/fuzz/corpus ] && cp tests/fuzz/corpus/* "$corpus"/ 2>/dev/null || true
 (cd build-fuzz && ./bin/fuzz_scenario -max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 \
-  -max_len=65536 "$corpus")
+  -max_len=65536 -timeout=10 "$corpus")
 rm -rf "$corpus"
 echo "fuzz: no crash in ${FUZZ_SECONDS} s"
