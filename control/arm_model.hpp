@@ -65,6 +65,9 @@ inline bool fkjij(const ArmModel& m, ArmData& d, const Vec6& q, double min_sigma
   return invertJacobian(d, min_sigma);
 }
 
+// rnea(), gravity(), massMatrix() and jdotQdot() take q and run forwardKinematics() themselves:
+// they overwrite d.link_pose, d.sensor_pose, d.tool_pose (and the scratch) for that q, never d.J.
+
 /// Recursive Newton-Euler inverse dynamics: tau = D(q) qdd + h(q, qd) + g(q) into d.tau (eq. 13).
 /// With `with_gravity` false the gravity term is left out.
 void rnea(const ArmModel& m, ArmData& d, const Vec6& q, const Vec6& qd, const Vec6& qdd,
