@@ -25,12 +25,15 @@ run_ctest() {
 }
 run_ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
 
-step "AddressSanitizer + UndefinedBehaviorSanitizer"
-cmake -S . -B build-asan "${GEN[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DFORCELAB_SANITIZE="address;undefined" -DFORCELAB_BUILD_BENCH=OFF -DFORCELAB_BUILD_UI=OFF
+step "AddressSanitizer + UndefinedBehaviorSanitizer (clang; the same build serves the fuzzer)"
+# Everything is built with ASan/UBSan and coverage instrumentation for libFuzzer (fuzzer-no-link),
+# so one build runs the tests under the sanitizers and fuzzes the scenario parser.
+CC=clang CXX=clang++ cmake -S . -B build-asan "${GEN[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DFORCELAB_SANITIZE="address;undefined" -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link \
+  -DFORCELAB_FUZZ=ON -DFORCELAB_BUILD_BENCH=OFF -DFORCELAB_BUILD_UI=OFF
 cmake --build build-asan -j"$JOBS"
 # The paper-findings suites run many long scenarios; under the sanitizers they only repeat the
-# Release run's physics at 3-5x the cost, so they are left to the Release run.
+# Release run's physics at several times the cost, so they are left to the Release run.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Slice)'
 
@@ -42,16 +45,10 @@ TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan --output-on-failure --t
   -R '^(SpscQueue|TripleBuffer|TelemetryRing|PeriodicThread|StopSignals|Histogram|Realtime)'
 
 step "Fuzzing the scenario parser for ${FUZZ_SECONDS} s"
-# The parser and everything it calls are instrumented for coverage (fuzzer-no-link) and built with
-# ASan/UBSan; the fuzz target itself links libFuzzer.
-CC=clang CXX=clang++ cmake -S . -B build-fuzz "${GEN[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DFORCELAB_FUZZ=ON -DFORCELAB_BUILD_UI=OFF -DFORCELAB_BUILD_BENCH=OFF -DBUILD_TESTING=ON \
-  -DFORCELAB_SANITIZE="address;undefined" -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link
-cmake --build build-fuzz -j"$JOBS" --target fuzz_scenario
 corpus=$(mktemp -d)
 cp assets/scenarios/*.yaml "$corpus"/
 [ -d tests/fuzz/corpus ] && cp tests/fuzz/corpus/* "$corpus"/ 2>/dev/null || true
-(cd build-fuzz && ./bin/fuzz_scenario -max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 \
+(cd build-asan && ./bin/fuzz_scenario -max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 \
   -max_len=65536 -timeout=10 "$corpus")
 rm -rf "$corpus"
 echo "fuzz: no crash in ${FUZZ_SECONDS} s"
