@@ -40,8 +40,8 @@ FrameLayout computeLayout(int width, int height) {
   FrameLayout l;
   const float w = static_cast<float>(std::max(width, 64)),
               h = static_cast<float>(std::max(height, 64));
-  const float col = std::clamp(w * 0.28f, 260.f, 400.f);
-  const float plot_h = std::clamp(h * 0.34f, 150.f, 340.f);
+  const float col = std::round(std::clamp(w * 0.28f, 260.f, 400.f));
+  const float plot_h = std::round(std::clamp(h * 0.34f, 150.f, 340.f));
   l.control_pos = ImVec2(0, 0);
   l.control_size = ImVec2(col, h);
   l.plot_pos = ImVec2(col, h - plot_h);
@@ -108,8 +108,10 @@ void gainsPanel(UiModel& m, UiRequests& req) {
     const double lo = p.min, hi = p.max;
     const double speed =
         std::max({std::abs(v[0]) * 0.005, std::abs(p.def[0]) * 0.005, (hi - lo) * 1e-6, 1e-6});
-    const std::string label =
-        pname + " [" + unit + (rot.empty() || rot == unit ? "" : ", " + rot) + "]";
+    std::string label = pname;
+    if (!unit.empty() || !rot.empty()) {
+      label += " [" + unit + (rot.empty() || rot == unit ? "" : ", " + rot) + "]";
+    }
     bool changed = false;
     ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.55f);
     double all = v[0];

@@ -76,7 +76,8 @@ PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotSta
   ImDrawList* dl = ImGui::GetWindowDrawList();
 
   const float font = ImGui::GetFontSize();
-  const float left = font * 4.0f, bottom = font * 1.6f, top = font * 0.4f, right = font * 0.6f;
+  const float left = font * 4.0f, bottom = font * 1.6f, right = font * 0.6f;
+  const float top = (y_label && *y_label) ? font * 1.3f : font * 0.4f;
   const ImVec2 a(origin.x + left, origin.y + top);
   const ImVec2 b(origin.x + size.x - right, origin.y + size.y - bottom);
   out.min = a;
@@ -141,7 +142,7 @@ PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotSta
   }
   if (y0 < 0 && y1 > 0) dl->AddLine(ImVec2(a.x, Y(0)), ImVec2(b.x, Y(0)), axis);
   dl->AddRect(a, b, axis);
-  if (y_label && *y_label) dl->AddText(ImVec2(origin.x + 2, origin.y + top), text, y_label);
+  if (y_label && *y_label) dl->AddText(ImVec2(origin.x + 2, origin.y), text, y_label);
 
   // Series: one min/max pair per pixel column keeps spikes (impacts) visible at any density.
   dl->PushClipRect(a, b, true);

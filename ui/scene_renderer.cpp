@@ -537,29 +537,6 @@ void SceneRenderer::render(const Scene& scene, const Snapshot& snap, const Viewp
     }
   }
 
-  // Forces: arrows ending at the contact point (or the tool point when not in contact), pointing
-  // the way the tool pushes on the environment. The reference is drawn thinner, offset sideways by
-  // 3 cm along the task x axis so that it stays visible when it equals the measured force.
-  const Vec3 at = snap.contact ? snap.contact_point : tool;
-  if (at.allFinite() && finite(snap.world_to_task)) {
-    const control::Mat3 R = snap.world_to_task.linear();
-    auto arrow = [&](const Vec6& f, const Vec3& offset, double r, const std::array<float, 4>& c) {
-      const Vec3 fw = R * f.head<3>();
-      if (!fw.allFinite()) return;
-      const double n = fw.norm();
-      if (n * style_.force_scale < 1e-3) return;
-      const double len = std::min(n * style_.force_scale, style_.max_arrow);
-      const Vec3 tip = at + offset;
-      drawArrow(tip - fw / n * len, tip, r, c);
-    };
-    arrow(snap.f_m, Vec3::Zero(), 0.007, style_.measured_rgba);
-    if (style_.show_reference) arrow(snap.f_c, R.col(0) * 0.03, 0.0045, style_.reference_rgba);
-  }
-  if (snap.contact && snap.contact_point.allFinite()) {
-    drawMesh(kSphere, (Eigen::Translation3d(snap.contact_point) * Eigen::Scaling(0.011)).matrix(),
-             style_.contact_rgba);
-  }
-
   // Lines: ground grid, world and task frames, tool trail.
   gl.Enable(GL_BLEND);
   gl.BlendEquation(GL_FUNC_ADD);
@@ -597,7 +574,37 @@ void SceneRenderer::render(const Scene& scene, const Snapshot& snap, const Viewp
     }
   }
   flushLines();
+
+  // Forces and contact, drawn over the scene (depth cleared first, so the tool cannot hide them
+  // while they still occlude themselves correctly): arrows ending at the contact point (or the
+  // tool point when not in contact), pointing the way the tool pushes on the environment. The
+  // reference is thinner and offset by 3 cm along the camera's right so that it stays visible
+  // beside the measured arrow when the two are equal.
   gl.Disable(GL_BLEND);
+  gl.Enable(GL_SCISSOR_TEST);
+  gl.Clear(GL_DEPTH_BUFFER_BIT);
+  gl.Disable(GL_SCISSOR_TEST);
+  gl.UseProgram(mesh_prog_);
+  const Vec3 at = snap.contact ? snap.contact_point : tool;
+  if (at.allFinite() && finite(snap.world_to_task)) {
+    const control::Mat3 R = snap.world_to_task.linear();
+    const Vec3 right = camera_.view().block<1, 3>(0, 0).transpose();
+    auto arrow = [&](const Vec6& f, const Vec3& offset, double r, const std::array<float, 4>& c) {
+      const Vec3 fw = R * f.head<3>();
+      if (!fw.allFinite()) return;
+      const double n = fw.norm();
+      if (n * style_.force_scale < 1e-3) return;
+      const double len = std::min(n * style_.force_scale, style_.max_arrow);
+      const Vec3 tip = at + offset;
+      drawArrow(tip - fw / n * len, tip, r, c);
+    };
+    arrow(snap.f_m, Vec3::Zero(), 0.009, style_.measured_rgba);
+    if (style_.show_reference) arrow(snap.f_c, right * 0.03, 0.006, style_.reference_rgba);
+  }
+  if (snap.contact && snap.contact_point.allFinite()) {
+    drawMesh(kSphere, (Eigen::Translation3d(snap.contact_point) * Eigen::Scaling(0.011)).matrix(),
+             style_.contact_rgba);
+  }
   gl.Disable(GL_DEPTH_TEST);
   gl.BindVertexArray(0);
   gl.UseProgram(0);

@@ -38,7 +38,7 @@ struct Camera {
 };
 
 struct SceneStyle {
-  double force_scale = 0.015;  // m of arrow per N
+  double force_scale = 0.02;   // m of arrow per N
   double max_arrow = 0.6;      // m, arrows are clamped to this length
   double trail_seconds = 3.0;  // s of snapshot time kept in the tool trail
   bool show_grid = true, show_trail = true, show_reference = true, show_frames = true;

@@ -4,6 +4,8 @@
 #include <backends/imgui_impl_sdl.h>
 #include <imgui.h>
 
+#include <cstring>
+
 namespace forcelab::ui {
 
 Window::Window() = default;
@@ -142,6 +144,21 @@ void Window::frame(const Scene& scene, const Snapshot& snap, UiModel& model, UiR
   drawableSize(fw, fh);
   layout_ = frame_.draw(scene, snap, model, req, fw, fh);
   if (req.reset_view) frame_.scene().camera().reset();
+  if (capture_ && fw > 0 && fh > 0) {
+    const GlApi& gl = frame_.gl();
+    std::vector<std::uint8_t> raw(static_cast<size_t>(fw) * static_cast<size_t>(fh) * 4);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.ReadPixels(0, 0, fw, fh, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
+    captured_.resize(raw.size());
+    const size_t row = static_cast<size_t>(fw) * 4;
+    for (int y = 0; y < fh; ++y) {
+      std::memcpy(captured_.data() + static_cast<size_t>(y) * row,
+                  raw.data() + static_cast<size_t>(fh - 1 - y) * row, row);
+    }
+    cap_w_ = fw;
+    cap_h_ = fh;
+    capture_ = false;
+  }
   SDL_GL_SwapWindow(window_);
 }
 

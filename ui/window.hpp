@@ -2,9 +2,11 @@
 // FrameRenderer (the same one the offscreen path uses). Main thread only.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "ui/frame_renderer.hpp"
 #include "ui/panels.hpp"
@@ -45,6 +47,12 @@ class Window {
   /// Draws one frame (3-D view + panels) and swaps; requests from the panels are appended.
   void frame(const Scene& scene, const Snapshot& snap, UiModel& model, UiRequests& req);
 
+  /// Tests: the next frame() reads its pixels back before swapping (RGBA8, row 0 at the top).
+  void captureNextFrame() { capture_ = true; }
+  const std::vector<std::uint8_t>& captured() const { return captured_; }
+  int capturedWidth() const { return cap_w_; }
+  int capturedHeight() const { return cap_h_; }
+
   FrameRenderer& renderer() { return frame_; }
   SDL_Window* sdlWindow() const { return window_; }
   /// Drawable size in pixels.
@@ -58,6 +66,9 @@ class Window {
   int drag_button_ = 0;  // SDL button that started a drag in the 3-D view (0: none)
   FrameRenderer frame_;
   FrameLayout layout_;
+  bool capture_ = false;
+  std::vector<std::uint8_t> captured_;
+  int cap_w_ = 0, cap_h_ = 0;
 };
 
 }  // namespace forcelab::ui

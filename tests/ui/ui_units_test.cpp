@@ -1,0 +1,103 @@
+// Pure-CPU parts of ui/: camera projection, trail, telemetry ring, tick steps, layout.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ui/panels.hpp"
+#include "ui/plot.hpp"
+#include "ui/scene_renderer.hpp"
+
+namespace forcelab::ui {
+namespace {
+
+TEST(Camera, TargetProjectsToTheViewportCentre) {
+  SceneRenderer r;  // project() needs no GL: it uses the camera and the last viewport (none yet)
+  Camera& c = r.camera();
+  c.target = control::Vec3(0.3, -0.2, 0.5);
+  const Eigen::Vector4d clip = c.projection(1.6) * c.view() * c.target.homogeneous();
+  EXPECT_NEAR(clip.x() / clip.w(), 0.0, 1e-12);
+  EXPECT_NEAR(clip.y() / clip.w(), 0.0, 1e-12);
+  // A point above the target is above the centre on screen (world z is up).
+  const Eigen::Vector4d up =
+      c.projection(1.6) * c.view() * (c.target + control::Vec3(0, 0, 0.1)).homogeneous();
+  EXPECT_GT(up.y() / up.w(), 0.05);
+  // Zoom halves the distance in about 6.6 wheel steps (0.9^6.58 = 0.5); reset restores it.
+  const double d0 = c.distance;
+  c.zoom(std::log(0.5) / std::log(0.9));
+  EXPECT_NEAR(c.distance, d0 / 2, 1e-9);
+  c.orbit(100, 50);
+  c.reset();
+  EXPECT_EQ(c.distance, Camera{}.distance);
+  EXPECT_EQ(c.yaw, Camera{}.yaw);
+}
+
+TEST(Camera, PanMovesTheTargetAcrossTheView) {
+  Camera c;
+  const control::Vec3 t0 = c.target;
+  c.pan(100, 0, 500);
+  // Panning right-drag by 100 px of 500 moves the target by 100/500 of the view height at the
+  // target's distance: 2 d tan(fovy/2) / 5.
+  const double expect = 2 * c.distance * std::tan(c.fovy / 2) / 5;
+  EXPECT_NEAR((c.target - t0).norm(), expect, 1e-9);
+  EXPECT_NEAR((c.target - t0).z(), 0.0, 1e-12);  // horizontal drag keeps the height
+}
+
+TEST(Trail, KeepsOnePointPerMovedFrameAndForgetsOldOnes) {
+  SceneRenderer r;
+  r.style().trail_seconds = 1.0;
+  Snapshot s;
+  for (int k = 0; k < 100; ++k) {
+    s.t = k * 0.02;
+    s.tool_pose.translation() = control::Vec3(0.01 * k, 0, 0.3);
+    r.feedTrail(s);
+    r.feedTrail(s);  // the same snapshot twice adds nothing
+  }
+  // 1 s of history at 50 points per second: 50 or 51 points (inclusive ends).
+  EXPECT_GE(r.trailSize(), 50u);
+  EXPECT_LE(r.trailSize(), 51u);
+  // Standing still adds no points (the oldest one may age out of the 1 s window).
+  const size_t n = r.trailSize();
+  s.t += 0.02;
+  r.feedTrail(s);
+  EXPECT_LE(r.trailSize(), n);
+  EXPECT_GE(r.trailSize(), n - 1);
+  // Time going backwards (a reset) restarts the trail.
+  s.t = 0;
+  r.feedTrail(s);
+  EXPECT_EQ(r.trailSize(), 1u);
+}
+
+TEST(SampleRing, DropsTheOldestWhenFull) {
+  SampleRing ring(4);
+  for (int i = 0; i < 10; ++i) {
+    TelemetrySample s;
+    s.t = i;
+    ring.push(s);
+  }
+  ASSERT_EQ(ring.size(), 4);
+  EXPECT_EQ(ring[0].t, 6);
+  EXPECT_EQ(ring.back().t, 9);
+  ring.clear();
+  EXPECT_TRUE(ring.empty());
+}
+
+TEST(Plot, NiceStepsAreOneTwoFiveTimesAPowerOfTen) {
+  EXPECT_DOUBLE_EQ(niceStep(10, 5), 2);
+  EXPECT_DOUBLE_EQ(niceStep(10, 10), 1);
+  EXPECT_DOUBLE_EQ(niceStep(0.3, 4), 0.1);
+  EXPECT_DOUBLE_EQ(niceStep(23, 5), 5);
+  EXPECT_DOUBLE_EQ(niceStep(0, 5), 1);  // degenerate range: a usable step, not 0 or NaN
+}
+
+TEST(Layout, PanelsAndViewTileTheFrame) {
+  const FrameLayout l = computeLayout(1280, 800);
+  EXPECT_EQ(l.view_x, static_cast<int>(l.control_size.x));
+  EXPECT_EQ(l.view_x + l.view_w, 1280);
+  EXPECT_FLOAT_EQ(l.plot_pos.y, static_cast<float>(l.view_h));
+  EXPECT_FLOAT_EQ(l.plot_pos.y + l.plot_size.y, 800.f);
+  EXPECT_GT(l.view_w, 600);
+  EXPECT_GT(l.view_h, 400);
+}
+
+}  // namespace
+}  // namespace forcelab::ui
