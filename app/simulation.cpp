@@ -183,7 +183,8 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   sim->retired_.reserve(sim->events_.size() + 64);
 
   sim->dt_ = 1.0 / sc.rates.control;
-  sim->reader_period_ = 1.0 / sc.rates.joystick;
+  sim->script_ = std::make_unique<ScriptedInput>(sc.input);
+  sim->reader_.emplace(*sim->script_, sc.rates.joystick);
   sim->total_cycles_ = static_cast<long>(std::floor(sc.duration * sc.rates.control + 1e-9)) + 1;
   sim->log_.reserve(static_cast<size_t>(sim->total_cycles_));
   sim->stats_.cycle_us.reserve(static_cast<size_t>(sim->total_cycles_));
@@ -230,16 +231,8 @@ void Simulation::powerUp() {
   }
 }
 
-Vec6 Simulation::scriptDeflection(double t) const noexcept {
-  Vec6 d = Vec6::Zero();
-  for (const InputEntry& e : sc_.input) {
-    if (e.t <= t + 1e-12) {
-      d = e.axes;
-    } else {
-      break;
-    }
-  }
-  return d;
+void Simulation::setInputSource(InputSource* src) {
+  reader_.emplace(src != nullptr ? *src : *script_, sc_.rates.joystick);
 }
 
 std::unique_ptr<control::Strategy> Simulation::switchStrategy(
@@ -273,10 +266,8 @@ void Simulation::recordCycleTime(double us) noexcept {
 void Simulation::cycle() noexcept {
   if (finished()) return;
   // The 30 Hz joystick reader, on the controller's clock.
-  if (t_ + 1e-9 >= next_reader_t_) {
-    stack_.pushDeflection(live_ ? live_->read() : scriptDeflection(t_));
-    next_reader_t_ += reader_period_;
-  }
+  ReaderSample rs;
+  if (reader_->poll(t_, rs)) stack_.pushDeflection(rs.axes);
   while (next_event_ < events_.size() && events_[next_event_].ev.t <= t_ + 1e-9) {
     applyEvent(events_[next_event_++]);
   }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/gamepad.hpp"
 #include "app/run_log.hpp"
 #include "app/scenario.hpp"
 #include "control/control_stack.hpp"
@@ -17,21 +18,25 @@
 
 namespace forcelab::app {
 
-/// Live deflections from a device (gamepad or keyboard), published by the input thread. The
-/// control thread's 30 Hz reader tick takes the newest value. Lock-free.
-class LiveDeflections {
+/// Live deflections from a device (gamepad or keyboard), published by the thread that owns the
+/// device (the UI). The control thread's 30 Hz JoystickReader samples the newest value, so live
+/// and scripted input take the same reader -> interpolator path. Lock-free.
+class LiveInput final : public InputSource {
  public:
-  void publish(const control::Vec6& d) noexcept {
+  void publish(const control::Vec6& d, bool connected) noexcept {
     for (int i = 0; i < 6; ++i) v_[i].store(d[i], std::memory_order_relaxed);
+    connected_.store(connected, std::memory_order_release);
   }
-  control::Vec6 read() const noexcept {
-    control::Vec6 d;
-    for (int i = 0; i < 6; ++i) d[i] = v_[i].load(std::memory_order_relaxed);
-    return d;
+  InputSample sample(double) noexcept override {
+    InputSample s;
+    s.connected = connected_.load(std::memory_order_acquire);
+    for (int i = 0; i < 6; ++i) s.axes[i] = v_[i].load(std::memory_order_relaxed);
+    return s;
   }
 
  private:
   std::array<std::atomic<double>, 6> v_{};
+  std::atomic<bool> connected_{false};
 };
 
 struct RunStats {
@@ -60,8 +65,11 @@ class Simulation {
   double time() const { return t_; }
   long totalCycles() const { return total_cycles_; }
 
-  /// Live input instead of the script (desktop app): the reader samples `src` at 30 Hz.
-  void setLiveInput(const LiveDeflections* src) { live_ = src; }
+  /// Live input instead of the script (desktop app): the reader samples `src` at the joystick
+  /// rate. Call before the run starts (not from the control thread while it runs).
+  void setInputSource(InputSource* src);
+  /// The newest reader sample (deflections as the control thread saw them).
+  const ReaderSample& lastReaderSample() const { return reader_->last(); }
   /// Applies a strategy change now (built and configured by the caller, outside the cycle).
   std::unique_ptr<control::Strategy> switchStrategy(std::unique_ptr<control::Strategy> s,
                                                     const control::StrategyInfo* info,
@@ -104,7 +112,6 @@ class Simulation {
   };
   void applyEvent(PreparedEvent& e) noexcept;
   void powerUp();
-  control::Vec6 scriptDeflection(double t) const noexcept;
 
   Scenario sc_;
   control::ArmDescription arm_;
@@ -115,11 +122,12 @@ class Simulation {
   std::vector<PreparedEvent> events_;
   std::vector<std::unique_ptr<control::Strategy>> retired_;  // reserved; freed after the run
   size_t next_event_ = 0;
-  const LiveDeflections* live_ = nullptr;
+  std::unique_ptr<ScriptedInput> script_;
+  std::optional<JoystickReader> reader_;
   RunLog log_;
   RunStats stats_;
   double world_t0_ = 0;  // simulator time when control starts (after the power-up on brakes)
-  double t_ = 0, dt_ = 0, next_reader_t_ = 0, reader_period_ = 1.0 / 30;
+  double t_ = 0, dt_ = 0;
   long cycle_index_ = 0, total_cycles_ = 0;
   std::uint64_t last_seq_ = 0;
   bool any_set_ = false;
