@@ -91,6 +91,8 @@ bool OffscreenRenderer::render(const Scene& scene, const Snapshot& snap, UiModel
   io.DisplaySize = ImVec2(static_cast<float>(w_), static_cast<float>(h_));
   io.DisplayFramebufferScale = ImVec2(1, 1);
   io.DeltaTime = 1.0f / 60.0f;
+  io.MousePos = ImVec2(mouse_x_, mouse_y_);
+  io.MouseDown[0] = mouse_down_;
   for (int k = 0; k < std::max(frames, 1); ++k) {
     layout_ = frame_.draw(scene, snap, model, req, w_, h_);
   }

@@ -31,6 +31,12 @@ class OffscreenRenderer {
   bool render(const Scene& scene, const Snapshot& snap, UiModel& model, UiRequests& req,
               std::string& err, int frames = 2);
 
+  /// Mouse input for the following renders (ImGui display coordinates = pixels here): lets tests
+  /// hover and click through the panels. Off-frame by default.
+  void setMouse(float x, float y, bool left_down) {
+    mouse_x_ = x, mouse_y_ = y, mouse_down_ = left_down;
+  }
+
   /// RGBA8, width*height*4 bytes, row 0 at the top.
   const std::vector<std::uint8_t>& pixels() const { return pixels_; }
   std::array<std::uint8_t, 4> pixel(int x, int y) const;
@@ -51,6 +57,8 @@ class OffscreenRenderer {
   int w_ = 0, h_ = 0;
   FrameRenderer frame_;
   FrameLayout layout_;
+  float mouse_x_ = -1e6f, mouse_y_ = -1e6f;
+  bool mouse_down_ = false;
 };
 
 /// Writes RGBA8 pixels (row 0 at the top) as a PNG; false with a message naming the path.

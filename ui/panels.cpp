@@ -34,7 +34,25 @@ double sampleValue(const void* u, int i) {
   return ((*s->ring)[i].*(s->field))[s->axis];
 }
 
+/// Records the last item's rectangle under `id` when it is visible.
+void note(UiModel& m, std::string_view kind, std::string_view name) {
+  if (!ImGui::IsItemVisible()) return;
+  WidgetRect w;
+  w.id.reserve(kind.size() + 1 + name.size());
+  w.id.append(kind).append(":").append(name);
+  w.min = ImGui::GetItemRectMin();
+  w.max = ImGui::GetItemRectMax();
+  m.widgets.push_back(std::move(w));
+}
+
 }  // namespace
+
+const WidgetRect* findWidget(const UiModel& m, std::string_view id) {
+  for (const auto& w : m.widgets) {
+    if (w.id == id) return &w;
+  }
+  return nullptr;
+}
 
 FrameLayout computeLayout(int width, int height) {
   FrameLayout l;
@@ -59,7 +77,7 @@ void strategyPanel(UiModel& m, UiRequests& req) {
     return;
   }
   if (ImGui::BeginTable("strategies", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
-    ImGui::TableSetupColumn("eq.", ImGuiTableColumnFlags_WidthFixed, ImGui::GetFontSize() * 3.2f);
+    ImGui::TableSetupColumn("eq.", ImGuiTableColumnFlags_WidthFixed, ImGui::GetFontSize() * 4.4f);
     ImGui::TableSetupColumn("strategy", ImGuiTableColumnFlags_WidthStretch);
     for (const auto& e : m.strategies) {
       ImGui::TableNextRow();
@@ -67,10 +85,10 @@ void strategyPanel(UiModel& m, UiRequests& req) {
       ImGui::TextColored(kDim, "(%s)", e.equation.c_str());
       ImGui::TableNextColumn();
       const bool active = e.type == m.active;
-      if (ImGui::Selectable(e.type.c_str(), active, ImGuiSelectableFlags_SpanAllColumns) &&
-          !active) {
-        req.switch_strategy = e.type;
-      }
+      const bool clicked =
+          ImGui::Selectable(e.type.c_str(), active, ImGuiSelectableFlags_SpanAllColumns);
+      note(m, "strategy", e.type);
+      if (clicked && !active) req.switch_strategy = e.type;
       if (ImGui::IsItemHovered()) {
         ImGui::BeginTooltip();
         ImGui::TextUnformatted(e.title.c_str());
@@ -193,7 +211,9 @@ void hybridPanel(UiModel& m, UiRequests& req) {
   if (ImGui::Checkbox("bidirectional switching", &m.bidirectional)) {
     req.set_bidirectional = m.bidirectional;
   }
+  note(m, "checkbox", "bidirectional");
   if (ImGui::Button("zero sensor")) req.zero_sensor = true;
+  note(m, "button", "zero sensor");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("re-bias the force sensor at the present reading");
 }
 
@@ -205,15 +225,19 @@ void runPanel(UiModel& m, UiRequests& req) {
   std::snprintf(buf, sizeof buf, "t = %.3f / %.1f s", r.t, r.duration);
   ImGui::ProgressBar(frac, ImVec2(-1, 0), buf);
   if (ImGui::Button(r.paused ? "resume" : "pause")) req.set_paused = !r.paused;
+  note(m, "button", "pause");
   ImGui::SameLine();
   ImGui::BeginDisabled(!r.paused);
   if (ImGui::Button("step")) req.single_step = true;
+  note(m, "button", "step");
   ImGui::EndDisabled();
   ImGui::SameLine();
   if (ImGui::Button("reset")) req.reset = true;
+  note(m, "button", "reset");
   ImGui::SameLine();
   bool rec = r.recording;
   if (ImGui::Checkbox("record", &rec)) req.set_recording = rec;
+  note(m, "checkbox", "record");
   ImGui::SameLine();
   ImGui::TextColored(kDim, "%llu rows", static_cast<unsigned long long>(r.log_rows));
 
@@ -222,11 +246,14 @@ void runPanel(UiModel& m, UiRequests& req) {
   ImGui::InputText("##scenario", &m.scenario_edit);
   ImGui::SameLine();
   if (ImGui::Button("load") && !m.scenario_edit.empty()) req.load_scenario = m.scenario_edit;
+  note(m, "button", "load");
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.7f);
   ImGui::InputText("##export", &m.export_edit);
   ImGui::SameLine();
   if (ImGui::Button("export CSV") && !m.export_edit.empty()) req.export_log = m.export_edit;
+  note(m, "button", "export CSV");
   if (ImGui::Button("reset view (R)")) req.reset_view = true;
+  note(m, "button", "reset view");
   if (r.safety_stop) ImGui::TextColored(kBad, "SAFETY STOP: %s", r.safety_reason.c_str());
   if (!r.message.empty()) ImGui::TextWrapped("%s", r.message.c_str());
 }
@@ -340,6 +367,7 @@ void plotsPanel(UiModel& m) {
 }
 
 void drawPanels(UiModel& m, const FrameLayout& l, UiRequests& req) {
+  m.widgets.clear();
   const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
                                  ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings;
   ImGui::SetNextWindowPos(l.control_pos, ImGuiCond_Always);

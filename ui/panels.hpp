@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "control/params.hpp"
@@ -101,6 +102,12 @@ struct RunStatus {
   std::string message;  // last status line from the app ("exported log.csv", errors)
 };
 
+/// Where an interactive widget was drawn in the last frame (ImGui display coordinates).
+struct WidgetRect {
+  std::string id;  // "strategy:pi", "button:pause", "button:zero sensor", "checkbox:record", ...
+  ImVec2 min, max;
+};
+
 /// Everything the panels show. Plain data; the UI-side state at the bottom persists across frames
 /// (keep one UiModel alive and refresh the data fields).
 struct UiModel {
@@ -135,6 +142,9 @@ struct UiModel {
   std::string scenario_edit;  // text field of "load scenario"
   std::string export_edit = "log.csv";
   PlotFrame last_force_plot, last_fdot_plot, last_motion_plot;  // where drawn (for tests)
+  /// Visible interactive widgets of the last frame: lets tests and scripted GUI drivers (SDL
+  /// mouse events under Xvfb) click through the real request path.
+  std::vector<WidgetRect> widgets;
 };
 
 struct GainChange {
@@ -172,6 +182,9 @@ struct FrameLayout {
   int view_x = 0, view_y = 0, view_w = 1, view_h = 1;  // the 3-D view
 };
 FrameLayout computeLayout(int width, int height);
+
+/// The widget of the last frame with that id, or nullptr.
+const WidgetRect* findWidget(const UiModel& m, std::string_view id);
 
 /// Draws every panel (between ImGui::NewFrame and ImGui::Render); appends to `req`.
 void drawPanels(UiModel& model, const FrameLayout& layout, UiRequests& req);

@@ -204,3 +204,90 @@ TEST(OffscreenErrors, BadPathAndSizeGiveMessages) {
 
 }  // namespace
 }  // namespace forcelab::ui
+
+namespace forcelab::ui {
+namespace {
+
+using namespace test;  // NOLINT: the shared fixture
+
+/// Clicks the centre of widget `id` (hover frame, press frame, release frame).
+UiRequests click(OffscreenRenderer& off, const Scene& scene, const Snapshot& snap, UiModel& m,
+                 const std::string& id) {
+  UiRequests req;
+  std::string err;
+  const WidgetRect* w = findWidget(m, id);
+  EXPECT_NE(w, nullptr) << "no widget " << id;
+  if (!w) return req;
+  const float x = (w->min.x + w->max.x) / 2, y = (w->min.y + w->max.y) / 2;
+  for (bool down : {false, true, false}) {
+    off.setMouse(x, y, down);
+    EXPECT_TRUE(off.render(scene, snap, m, req, err, 1)) << err;
+  }
+  off.setMouse(-1e6f, -1e6f, false);
+  return req;
+}
+
+TEST(OffscreenPanels, ClicksBecomeRequests) {
+  OffscreenRenderer off;
+  std::string err;
+  ASSERT_TRUE(off.init(1280, 800, err)) << err;
+  World world;
+  const Snapshot snap = world.snapshot(testing::ddArmQ0());
+  UiModel m = modelWithHistory(300);
+  UiRequests req;
+  ASSERT_TRUE(off.render(world.scene, snap, m, req, err)) << err;
+  EXPECT_FALSE(req.any());
+  ASSERT_GE(m.strategies.size(), 2u) << "the registry lists the paper's strategies";
+
+  // Clicking another strategy asks for the switch; clicking the active one asks nothing.
+  const std::string other =
+      m.strategies[0].type == m.active ? m.strategies[1].type : m.strategies[0].type;
+  UiRequests r1 = click(off, world.scene, snap, m, "strategy:" + other);
+  ASSERT_TRUE(r1.switch_strategy.has_value());
+  EXPECT_EQ(*r1.switch_strategy, other);
+  EXPECT_FALSE(click(off, world.scene, snap, m, "strategy:" + m.active).any());
+
+  EXPECT_TRUE(click(off, world.scene, snap, m, "button:zero sensor").zero_sensor);
+  const UiRequests r2 = click(off, world.scene, snap, m, "button:pause");
+  ASSERT_TRUE(r2.set_paused.has_value());
+  EXPECT_TRUE(*r2.set_paused);
+  // 'step' is disabled while running: clicking it asks nothing.
+  EXPECT_FALSE(click(off, world.scene, snap, m, "button:step").single_step);
+  m.run.paused = true;
+  ASSERT_TRUE(off.render(world.scene, snap, m, req, err)) << err;
+  EXPECT_TRUE(click(off, world.scene, snap, m, "button:step").single_step);
+  const UiRequests r3 = click(off, world.scene, snap, m, "checkbox:bidirectional");
+  ASSERT_TRUE(r3.set_bidirectional.has_value());
+  EXPECT_FALSE(*r3.set_bidirectional);  // the model said bidirectional: the click turns it off
+}
+
+TEST(OffscreenPanels, HoverReadsOutThePlot) {
+  OffscreenRenderer off;
+  std::string err;
+  ASSERT_TRUE(off.init(1280, 800, err)) << err;
+  World world;
+  const Snapshot snap = world.snapshot(testing::ddArmQ0());
+  UiModel m = modelWithHistory(1500);
+  UiRequests req;
+  ASSERT_TRUE(off.render(world.scene, snap, m, req, err)) << err;
+  const PlotFrame f = m.last_force_plot;
+  // Hover at 3/4 of the plot's width: the read-out time is t0 + 0.75 (t1 - t0), to within one
+  // pixel column of time.
+  const float x = f.min.x + 0.75f * (f.max.x - f.min.x), y = (f.min.y + f.max.y) / 2;
+  off.setMouse(x, y, false);
+  ASSERT_TRUE(off.render(world.scene, snap, m, req, err)) << err;
+  ASSERT_TRUE(m.force_plot.hovered);
+  const double px_time = (f.t1 - f.t0) / (f.max.x - f.min.x);
+  EXPECT_NEAR(m.force_plot.hover_t, f.t0 + 0.75 * (f.t1 - f.t0), px_time);
+  // The vertical read-out line (white, alpha 160 over the dark plot) is drawn at x.
+  int bright = 0;
+  for (int yy = static_cast<int>(f.min.y) + 2; yy < static_cast<int>(f.max.y) - 2; ++yy) {
+    const auto p = off.pixel(static_cast<int>(x), yy);
+    if (p[0] > 150 && p[1] > 150 && p[2] > 150) ++bright;
+  }
+  EXPECT_GT(bright, (f.max.y - f.min.y) / 2);
+  EXPECT_FALSE(m.fdot_plot.hovered);
+}
+
+}  // namespace
+}  // namespace forcelab::ui
