@@ -41,6 +41,7 @@ TEST(Window, DrawsTheArmWhereItsPoseSaysAndCloses) {
   snap.tool_pose = d.tool_pose;
   UiModel m = modelWithHistory(300);
   UiRequests req;
+  SDL_WarpMouseInWindow(w.sdlWindow(), 900, 250);  // over the 3-D view, not a panel
   for (int k = 0; k < 3; ++k) {
     ASSERT_TRUE(w.pollEvents());
     if (k == 2) w.captureNextFrame();
@@ -58,8 +59,45 @@ TEST(Window, DrawsTheArmWhereItsPoseSaysAndCloses) {
   EXPECT_TRUE(colourNear(w.captured(), w.capturedWidth(), w.capturedHeight(), px, kGreen));
   EXPECT_FALSE(colourNear(w.captured(), w.capturedWidth(), w.capturedHeight(), px, kRed, 1));
 
+  // Dragging with the left button in the 3-D view orbits: yaw changes by -0.008 rad per pixel;
+  // the wheel zooms by 0.9 per step. (The pointer was warped into the view, away from the
+  // panels, so ImGui does not want the mouse.)
+  const Camera before = w.renderer().scene().camera();
+  auto push = [&](SDL_Event e) {
+    e.button.windowID = SDL_GetWindowID(w.sdlWindow());
+    SDL_PushEvent(&e);
+  };
+  SDL_Event e{};
+  e.type = SDL_MOUSEBUTTONDOWN;
+  e.button.button = SDL_BUTTON_LEFT;
+  e.button.state = SDL_PRESSED;
+  e.button.x = 900;
+  e.button.y = 250;
+  push(e);
+  e = SDL_Event{};
+  e.type = SDL_MOUSEMOTION;
+  e.motion.x = 950;
+  e.motion.y = 250;
+  e.motion.xrel = 50;
+  e.motion.state = SDL_BUTTON_LMASK;
+  e.motion.windowID = SDL_GetWindowID(w.sdlWindow());
+  SDL_PushEvent(&e);
+  e = SDL_Event{};
+  e.type = SDL_MOUSEBUTTONUP;
+  e.button.button = SDL_BUTTON_LEFT;
+  e.button.x = 950;
+  e.button.y = 250;
+  push(e);
+  e = SDL_Event{};
+  e.type = SDL_MOUSEWHEEL;
+  e.wheel.y = 1;
+  e.wheel.windowID = SDL_GetWindowID(w.sdlWindow());
+  SDL_PushEvent(&e);
+  ASSERT_TRUE(w.pollEvents());
+  EXPECT_NEAR(w.renderer().scene().camera().yaw, before.yaw - 50 * 0.008, 1e-9);
+  EXPECT_NEAR(w.renderer().scene().camera().distance, before.distance * 0.9, 1e-9);
+
   // 'R' resets the view (ImGui does not want the keyboard: no text field is active).
-  w.renderer().scene().camera().yaw += 1.0;
   SDL_Event key{};
   key.type = SDL_KEYDOWN;
   key.key.keysym.sym = SDLK_r;
