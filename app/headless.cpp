@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "app/live_session.hpp"
 #include "app/rt.hpp"
 #include "app/simulation.hpp"
 
@@ -23,24 +24,15 @@ void runFast(Simulation& sim) {
 }
 
 /// Runs the same cycles in the periodic real-time thread, paced at the control rate.
-bool runRealtime(Simulation& sim, std::string& err) {
-  PeriodicConfig pc;
-  pc.rate_hz = sim.scenario().rates.control;
-  pc.watchdog_overruns = sim.scenario().safety.overrun_limit;
-  PeriodicThread th(pc);
-  auto work = [&sim](const CycleInfo&) {
-    if (sim.finished() || stop_signals::requested()) return false;
-    const auto t0 = Clock::now();
-    sim.cycle();
-    sim.recordCycleTime(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-    return !sim.finished();
-  };
-  auto watchdog = [&sim](std::uint64_t) {
-    sim.stack().tripSafety(control::SafetyReason::kWatchdog);
-  };
-  if (!th.start(work, watchdog, err)) return false;
-  th.join();
-  sim.stats().overruns = static_cast<long>(th.stats().overruns.load());
+bool runRealtime(std::unique_ptr<Simulation>& sim, std::string& err) {
+  LiveSession session(std::move(sim));
+  if (!session.start(/*stop_at_end=*/true, err)) return false;
+  session.join();
+  const TimingStats* ts = session.timing();
+  if (ts != nullptr) {
+    std::fprintf(stderr, "forcelab: real-time thread: %s\n", ts->summary().c_str());
+  }
+  sim = session.releaseSim();
   return true;
 }
 
@@ -56,7 +48,7 @@ int runHeadless(const Scenario& sc, const Options& o) {
   stop_signals::install();
   const auto w0 = Clock::now();
   if (o.realtime) {
-    if (!runRealtime(*sim, err)) {
+    if (!runRealtime(sim, err)) {
       std::fprintf(stderr, "forcelab: real-time thread: %s\n", err.c_str());
       return 1;
     }

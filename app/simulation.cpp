@@ -364,6 +364,7 @@ std::string Simulation::summaryJson() const {
                 {"TrueForc_z", world_->truth().contact_wrench_task[2]},
                 {"contact", world_->truth().contact}};
   j["log_rows"] = log_.rows().size();
+  j["interrupted"] = !finished();
   return j.dump(2) + "\n";
 }
 

@@ -81,7 +81,10 @@ class Simulation {
   int controllerIndex(const std::string& type);
   void setActiveControllerIndex(int i) { active_name_ = static_cast<std::uint8_t>(i); }
 
-  void noteOverrun() { ++stats_.overruns; }
+  /// Keeps a retired strategy alive until the simulation ends (never frees in the cycle).
+  void keepAlive(control::Strategy* s) noexcept {
+    if (retired_.size() < retired_.capacity()) retired_.emplace_back(s);
+  }
   void recordCycleTime(double us) noexcept;
 
   /// Writes log.csv and summary.json into dir. Returns false with err on I/O failure.

@@ -53,7 +53,7 @@ void ControlStack::sense(double t, const Vec6& q) noexcept {
   singular_ = !invertJacobian(data_, 1e-4);
   routine_us_[static_cast<int>(Routine::kFkj)] = usSince(t0);
   state_.pose = cfg_.world_to_task.inverse() * data_.tool_pose;
-  state_.x = poseVector(state_.pose);
+  state_.x = poseVector(state_.pose, R0_);
   state_.J = state_.R6 * data_.J;
   state_.xd = state_.J * state_.qd;
 
@@ -90,7 +90,8 @@ void ControlStack::start(double t, const Vec6& q, const StrainGaugeSet* gauges) 
   state_.t = t;
   state_.dt = dt_;
   state_.pose = cfg_.world_to_task.inverse() * data_.tool_pose;
-  state_.x = poseVector(state_.pose);
+  R0_ = state_.pose.linear();
+  state_.x = poseVector(state_.pose, R0_);
   state_.J = state_.R6 * data_.J;
   state_.xd.setZero();
   state_.pose_c = state_.pose;
@@ -198,7 +199,19 @@ const CycleResult& ControlStack::cycle(double t, const Vec6& q) noexcept {
   }
   state_.pose_c.linear() = R_c;
   state_.pose_c.translation() = p_c;
-  state_.x_c = poseVector(state_.pose_c);
+  state_.x_c = poseVector(state_.pose_c, R0_);
+
+  // Joint-space commands (eq. 23/24): while a joint-space law runs, resolve the commanded tool
+  // velocity into joint rates, qd_c = J^-1 xd_c (J_task^-1 = J_world^-1 R6^T; damped least squares
+  // near a singularity), and integrate q_c; otherwise follow the measured joints so a switch to a
+  // joint-space law starts bumpless. qdd_c stays zero (the stack commands no acceleration).
+  if (info_ != nullptr && info_->joint_space) {
+    state_.qd_c.noalias() = data_.Jinv * (state_.R6.transpose() * state_.xd_c);
+    state_.q_c += state_.qd_c * dt_;
+  } else {
+    state_.q_c = state_.q;
+    state_.qd_c = state_.qd;
+  }
 
   Vec6 tau = state_.tau_last;
   auto t0 = Clock::now();

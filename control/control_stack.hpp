@@ -86,6 +86,10 @@ class ControlStack {
                                          const ParamValues& p) noexcept;
   void setParams(const ParamValues& p) noexcept;
   void setBidirectional(bool b) noexcept { hybrid_.setBidirectional(b); }
+  /// New switching thresholds (N); ignored unless to_force > from_force >= 0.
+  void setThresholds(double to_force, double from_force) noexcept {
+    if (to_force > from_force && from_force >= 0) hybrid_.setThresholds(to_force, from_force);
+  }
   /// Re-zeroes the force sensor bias with the newest set (at the present pose).
   void zeroSensor() noexcept;
   /// A joystick reader sample (deflections after the dead zone), at the reader rate.
@@ -139,6 +143,7 @@ class ControlStack {
   bool singular_ = false;
   GaugeVec bias_sum_ = GaugeVec::Zero();
   int bias_count_ = 0;
+  Mat3 R0_ = Mat3::Identity();  // tool orientation at start: MezP's rotations are relative to it
   std::array<double, static_cast<int>(Routine::kCount)> routine_us_{};
   std::uint64_t last_seq_ = ~std::uint64_t{0};
 };

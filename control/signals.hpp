@@ -104,6 +104,10 @@ class HybridSwitch {
     bidir_ = bidirectional;
   }
   void setBidirectional(bool b) { bidir_ = b; }
+  void setThresholds(double to_force, double from_force) {
+    to_ = to_force;
+    from_ = from_force;
+  }
   bool bidirectional() const { return bidir_; }
   void reset() { mode_.fill(AxisMode::kPosition); }
   /// Returns a bit mask of the axes that changed to force mode in this update.

@@ -29,10 +29,12 @@ inline Vec6 poseError(const Iso3& c, const Iso3& m) {
   return e;
 }
 
-inline Vec6 poseVector(const Iso3& p) {
+/// [position; rotation vector of R relative to R0] (MezP: rotations relative to the start pose, so
+/// they read zero at t = 0 instead of jumping around +-pi).
+inline Vec6 poseVector(const Iso3& p, const Mat3& R0 = Mat3::Identity()) {
   Vec6 x;
   x.head<3>() = p.translation();
-  x.tail<3>() = rotationVector(p.linear());
+  x.tail<3>() = rotationVector(p.linear() * R0.transpose());
   return x;
 }
 
