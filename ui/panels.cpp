@@ -138,6 +138,7 @@ void gainsPanel(UiModel& m, UiRequests& req) {
       v.setConstant(all);
       changed = true;
     }
+    note(m, "gain", pname);
     if (ImGui::IsItemHovered()) {
       ImGui::BeginTooltip();
       ImGui::TextUnformatted(std::string(p.doc).c_str());
@@ -145,7 +146,8 @@ void gainsPanel(UiModel& m, UiRequests& req) {
       ImGui::EndTooltip();
     }
     ImGui::SameLine();
-    if (ImGui::TreeNode("##axes", "%s", uniform ? "per axis" : "per axis*")) {
+    // The tree node shows the accepted range and opens the per-axis values ('*': they differ).
+    if (ImGui::TreeNode("##axes", "%g..%g%s", lo, hi, uniform ? "" : " *")) {
       for (int a = 0; a < control::kAxes; ++a) {
         ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.5f);
         const std::string al =

@@ -261,6 +261,40 @@ TEST(OffscreenPanels, ClicksBecomeRequests) {
   EXPECT_FALSE(*r3.set_bidirectional);  // the model said bidirectional: the click turns it off
 }
 
+TEST(OffscreenPanels, DraggingAGainRequestsTheNewValue) {
+  OffscreenRenderer off;
+  std::string err;
+  ASSERT_TRUE(off.init(1280, 800, err)) << err;
+  World world;
+  const Snapshot snap = world.snapshot(testing::ddArmQ0());
+  UiModel m = modelWithHistory(10);
+  UiRequests req;
+  ASSERT_TRUE(off.render(world.scene, snap, m, req, err)) << err;
+  const auto* info = control::findStrategy(m.active);
+  ASSERT_NE(info, nullptr);
+  ASSERT_GT(m.gains.n, 0);
+  const control::ParamSpec& spec = info->params[0];
+  const double v0 = m.gains.v[0][0];
+  const WidgetRect* w = findWidget(m, "gain:" + std::string(spec.name));
+  ASSERT_NE(w, nullptr);
+  const float x = (w->min.x + w->max.x) / 2, y = (w->min.y + w->max.y) / 2;
+  // Press, drag 60 px to the right over four frames, release: ImGui's drag adds speed per pixel
+  // past a 3 px threshold, so the value grows (clamped to the spec's max), on all six axes.
+  req.clear();
+  const std::pair<float, bool> steps[] = {{0, false}, {0, true},  {10, true},
+                                          {30, true}, {60, true}, {60, false}};
+  for (const auto& [dx, down] : steps) {
+    off.setMouse(x + dx, y, down);
+    ASSERT_TRUE(off.render(world.scene, snap, m, req, err, 1)) << err;
+  }
+  ASSERT_EQ(req.gains.size(), 1u);
+  EXPECT_EQ(req.gains[0].name, spec.name);
+  EXPECT_GT(req.gains[0].value[0], v0);
+  EXPECT_LE(req.gains[0].value.maxCoeff(), spec.max);
+  EXPECT_EQ(req.gains[0].value.minCoeff(), req.gains[0].value.maxCoeff());
+  EXPECT_EQ(m.gains.v[0], req.gains[0].value) << "the panel shows what it requested";
+}
+
 TEST(OffscreenPanels, HoverReadsOutThePlot) {
   OffscreenRenderer off;
   std::string err;
