@@ -1,3 +1,72 @@
+// forcelab_bench: Google Benchmark, then the paper's Figure 3 table beside our times.
+// Usage: forcelab_bench [google-benchmark flags]   e.g. --benchmark_filter=BM_strategy
 #include <benchmark/benchmark.h>
 
-BENCHMARK_MAIN();
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace {
+
+/// The MC3200 times of the paper's Figure 3 (us) and the benchmark that measures our counterpart.
+struct Fig3Row {
+  const char* routine;
+  double paper_us;
+  const char* bench;
+  const char* what;
+};
+const Fig3Row kFig3[] = {
+    {"sgtoft()", 60, "BM_sgtoft", "8 strain gauges -> 6 forces/torques"},
+    {"invdynamics", 714, "BM_invdynamics", "Newton-Euler inverse dynamics (eq. 13)"},
+    {"gravcomp()", 130, "BM_gravcomp", "gravity compensation (eq. 9)"},
+    {"fkj()", 43, "BM_fkj", "forward kinematics and Jacobian"},
+    {"fkjij()", 151, "BM_fkjij", "... and inverse Jacobian"},
+    {"pid()", 35, "BM_strategy_joint_pid", "joint PID (eq. 23), whole cycle"},
+    {"xg()", 382, "BM_strategy_cartesian_pd", "Cartesian PD + gravcomp (eq. 25, 9), whole cycle"},
+    {"xfg()", 578, "BM_strategy_proportional", "hybrid force + sgtoft (eq. 1), whole cycle"},
+    {"xfg()", 578, "BM_strategy_integral", "hybrid force + sgtoft (eq. 2), whole cycle"},
+    {"xfct()", 1261, "BM_strategy_resolved_accel", "computed torque (eq. 26, 13-15), whole cycle"},
+    {"imp()", 550, "BM_strategy_impedance_ss", "steady-state impedance (eq. 22), whole cycle"},
+    {"impct()", 1200, "BM_strategy_impedance", "impedance with dynamics (eq. 20), whole cycle"},
+    {"to320s()", 48, "BM_to320s", "torque limits and send (safety filter)"},
+};
+
+class CollectingReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs) {
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
+      const std::string name = r.run_name.function_name;
+      const double us = r.GetAdjustedCPUTime() * 1e-3;  // ns -> us (Unit is ns by default)
+      // With repetitions the median aggregate wins over single runs.
+      if (r.run_type == Run::RT_Aggregate || !cpu_us.count(name)) cpu_us[name] = us;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  std::map<std::string, double> cpu_us;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  CollectingReporter rep;
+  benchmark::RunSpecifiedBenchmarks(&rep);
+  benchmark::Shutdown();
+
+  bool any = false;
+  for (const auto& row : kFig3) any = any || rep.cpu_us.count(row.bench);
+  if (!any) return 0;
+  std::printf("\nThe paper's Figure 3 (Mercury MC3200) beside forcelab (CPU time, this machine)\n");
+  std::printf("%-10s %10s %12s %9s  %-28s %s\n", "routine", "MC3200 us", "forcelab us", "ratio",
+              "benchmark", "what");
+  for (const auto& row : kFig3) {
+    auto it = rep.cpu_us.find(row.bench);
+    if (it == rep.cpu_us.end()) continue;
+    std::printf("%-10s %10.0f %12.3f %8.0fx  %-28s %s\n", row.routine, row.paper_us, it->second,
+                row.paper_us / it->second, row.bench, row.what);
+  }
+  return 0;
+}

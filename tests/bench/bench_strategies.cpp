@@ -1,0 +1,162 @@
+// One control cycle of every strategy (the controller side of the cycle: sgtoft, eq. 27, fkjij,
+// the 150 Hz process, the strategy and the safety filter), a whole simulated cycle (plus the
+// simulator's steps), the headless real-time factor, and the real-time loop's period jitter at
+// 1 kHz and 10 kHz with a busy UI thread.
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <thread>
+
+#include "app/live_session.hpp"
+#include "app/scenario.hpp"
+#include "app/simulation.hpp"
+
+namespace {
+
+using namespace forcelab;
+
+std::string pressScenario(const std::string& type, double control_rate = 300,
+                          double physics_rate = 3000, double duration = 4.0) {
+  return "duration: " + std::to_string(duration) +
+         "\nrates: {control: " + std::to_string(control_rate) +
+         ", physics: " + std::to_string(physics_rate) + "}\ncontroller: {type: " + type +
+         "}\ninput:\n  - {t: 0, axes: [0, 0, 0.5, 0, 0, 0]}\n";
+}
+
+std::unique_ptr<app::Simulation> makeSim(const std::string& yaml) {
+  app::ScenarioError err;
+  auto sc = app::parseScenarioText(yaml, std::string(FORCELAB_ASSET_DIR) + "/scenarios/bench.yaml",
+                                   FORCELAB_ASSET_DIR, err);
+  if (!sc) {
+    std::fprintf(stderr, "bench scenario: %s\n", err.str().c_str());
+    std::abort();
+  }
+  std::string e;
+  auto sim = app::Simulation::create(*sc, e);
+  if (!sim) {
+    std::fprintf(stderr, "bench scenario: %s\n", e.c_str());
+    std::abort();
+  }
+  return sim;
+}
+
+/// The controller side of one cycle for `type`, in steady contact (1.5 s into a press).
+void strategyCycle(benchmark::State& state, const std::string& type) {
+  auto sim = makeSim(pressScenario(type));
+  while (sim->time() < 1.5) sim->cycle();
+  auto& stack = sim->stack();
+  const control::Vec6 q = sim->world().readJoints();
+  double t = sim->time();
+  const double dt = 1.0 / sim->scenario().rates.control;
+  for (auto _ : state) {
+    const auto& r = stack.cycle(t, q);
+    benchmark::DoNotOptimize(r.tau.data());
+    t += dt;
+  }
+}
+
+/// The safety filter alone (the paper's to320s: limits and hand-over).
+void BM_to320s(benchmark::State& state) {
+  auto sim = makeSim(pressScenario("integral"));
+  while (sim->time() < 1.0) sim->cycle();
+  control::SafetyFilter f;
+  f.configure(&sim->model(), control::SafetyLimits{}, 1.0 / 300);
+  const auto& s = sim->stack().state();
+  control::Vec6 tau0 = sim->stack().result().tau;
+  f.reset(tau0);
+  control::SafetyInput in{s.q, s.qd, s.f_m, s.xd, false};
+  for (auto _ : state) {
+    control::Vec6 tau = tau0;
+    f.apply(in, tau);
+    benchmark::DoNotOptimize(tau.data());
+  }
+}
+BENCHMARK(BM_to320s);
+
+/// A whole simulated control cycle at 300 Hz: controller, actuators, 10 simulator steps, log.
+void BM_sim_cycle(benchmark::State& state) {
+  auto sim = makeSim(pressScenario("integral", 300, 3000, 3600));
+  for (auto _ : state) sim->cycle();
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_sim_cycle);
+
+/// The default 4 s scenario headless, as fast as possible: simulated seconds per wall second.
+void BM_headless_realtime_factor(benchmark::State& state) {
+  double rtf = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto sim = makeSim(pressScenario("integral"));
+    state.ResumeTiming();
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!sim->finished()) sim->cycle();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rtf = sim->scenario().duration / wall;
+  }
+  state.counters["realtime_factor"] = rtf;
+}
+BENCHMARK(BM_headless_realtime_factor)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+/// The real-time loop at `rate` Hz for a few seconds, with a UI thread busy copying frames and
+/// draining telemetry. Reports the period jitter percentiles and the overrun fraction.
+void BM_realtime_loop(benchmark::State& state) {
+  const double rate = static_cast<double>(state.range(0));
+  const double seconds = 3.0;
+  for (auto _ : state) {
+    auto sim = makeSim(pressScenario("integral", rate, rate < 3000 ? 3000 : rate, seconds));
+    app::LiveSession session(std::move(sim));
+    std::string err;
+    std::atomic<bool> done{false};
+    std::thread ui([&] {
+      app::LiveFrame f;
+      app::TelemetryPoint p;
+      volatile double sink = 0;
+      while (!done.load()) {
+        session.latest(f);
+        while (session.popTelemetry(p)) sink = sink + p.f_m[2];
+        for (int i = 0; i < 20000; ++i) sink = sink + 1e-9 * i;  // the UI's own work
+      }
+    });
+    if (!session.start(true, err, true)) {
+      state.SkipWithError(err.c_str());
+      done = true;
+      ui.join();
+      break;
+    }
+    session.join();
+    done = true;
+    ui.join();
+    const app::TimingStats& ts = *session.timing();
+    state.counters["rate_hz"] = rate;
+    state.counters["cycles"] = static_cast<double>(ts.cycles.load());
+    state.counters["jitter_p50_us"] = ts.jitter_us.percentile(50);
+    state.counters["jitter_p99_us"] = ts.jitter_us.percentile(99);
+    state.counters["jitter_p999_us"] = ts.jitter_us.percentile(99.9);
+    state.counters["jitter_max_us"] = ts.jitter_us.max();
+    state.counters["cycle_p99_us"] = ts.cycle_us.percentile(99);
+    state.counters["overrun_pct"] =
+        100.0 * static_cast<double>(ts.overruns.load()) /
+        static_cast<double>(std::max<std::uint64_t>(1, ts.cycles.load()));
+    state.counters["fifo"] = session.rtStatus().fifo ? 1 : 0;
+  }
+}
+BENCHMARK(BM_realtime_loop)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// One benchmark per registered strategy: BM_strategy_<type>.
+const bool kRegistered = [] {
+  for (const auto& s : control::strategies()) {
+    const std::string type(s.type);
+    benchmark::RegisterBenchmark(("BM_strategy_" + type).c_str(),
+                                 [type](benchmark::State& st) { strategyCycle(st, type); });
+  }
+  return true;
+}();
+
+}  // namespace
