@@ -131,11 +131,11 @@ void BM_realtime_loop(benchmark::State& state) {
     const app::TimingStats& ts = *session.timing();
     state.counters["rate_hz"] = rate;
     state.counters["cycles"] = static_cast<double>(ts.cycles.load());
-    state.counters["jitter_p50_us"] = ts.jitter_us.percentile(50);
-    state.counters["jitter_p99_us"] = ts.jitter_us.percentile(99);
-    state.counters["jitter_p999_us"] = ts.jitter_us.percentile(99.9);
+    state.counters["jitter_p50_us"] = ts.jitter_us.percentile(0.50);
+    state.counters["jitter_p99_us"] = ts.jitter_us.percentile(0.99);
+    state.counters["jitter_p999_us"] = ts.jitter_us.percentile(0.999);
     state.counters["jitter_max_us"] = ts.jitter_us.max();
-    state.counters["cycle_p99_us"] = ts.cycle_us.percentile(99);
+    state.counters["cycle_p99_us"] = ts.cycle_us.percentile(0.99);
     state.counters["overrun_pct"] =
         100.0 * static_cast<double>(ts.overruns.load()) /
         static_cast<double>(std::max<std::uint64_t>(1, ts.cycles.load()));
