@@ -131,7 +131,7 @@ void gainsPanel(UiModel& m, UiRequests& req) {
       label += " [" + unit + (rot.empty() || rot == unit ? "" : ", " + rot) + "]";
     }
     bool changed = false;
-    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.55f);
+    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.36f);
     double all = v[0];
     if (ImGui::DragScalar(label.c_str(), ImGuiDataType_Double, &all, static_cast<float>(speed), &lo,
                           &hi, uniform ? "%.4g" : "%.4g (axis 1)", ImGuiSliderFlags_AlwaysClamp)) {
