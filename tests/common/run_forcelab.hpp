@@ -4,6 +4,8 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -136,6 +138,92 @@ inline ScenarioRun runScenario(const TempDir& dir, const std::string& yaml,
   if (std::filesystem::exists(dir.file("out/summary.json")))
     r.summary = readSummary(dir.file("out/summary.json"));
   return r;
+}
+
+}  // namespace forcelab::testing
+
+// ---- Signal analysis on a Log (for the findings tests) ---------------------------------------
+namespace forcelab::testing {
+
+/// Samples of column `name` with t in [t0, t1).
+inline std::vector<double> window(const Log& log, const std::string& name, double t0, double t1) {
+  std::vector<double> out;
+  const auto& t = log["t"];
+  const auto& v = log[name];
+  for (size_t i = 0; i < t.size() && i < v.size(); ++i) {
+    if (t[i] >= t0 && t[i] < t1) out.push_back(v[i]);
+  }
+  return out;
+}
+inline double mean(const std::vector<double>& x) {
+  double s = 0;
+  for (double v : x) s += v;
+  return x.empty() ? 0.0 : s / static_cast<double>(x.size());
+}
+inline double stddev(const std::vector<double>& x) {
+  const double m = mean(x);
+  double s = 0;
+  for (double v : x) s += (v - m) * (v - m);
+  return x.empty() ? 0.0 : std::sqrt(s / static_cast<double>(x.size()));
+}
+inline double maxOf(const std::vector<double>& x) {
+  double m = -1e300;
+  for (double v : x) m = std::max(m, v);
+  return m;
+}
+/// Time of the first row where column `name` is >= `level`; -1 if none.
+inline double firstTime(const Log& log, const std::string& name, double level = 0.5) {
+  const auto& t = log["t"];
+  const auto& v = log[name];
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (v[i] >= level) return t[i];
+  }
+  return -1;
+}
+/// Linear interpolation of column `name` at time tq (clamped to the log).
+inline double at(const Log& log, const std::string& name, double tq) {
+  const auto& t = log["t"];
+  const auto& v = log[name];
+  if (t.empty()) return 0;
+  if (tq <= t.front()) return v.front();
+  if (tq >= t.back()) return v.back();
+  const auto it = std::upper_bound(t.begin(), t.end(), tq);
+  const size_t i = static_cast<size_t>(it - t.begin());
+  const double w = (tq - t[i - 1]) / (t[i] - t[i - 1]);
+  return v[i - 1] + w * (v[i] - v[i - 1]);
+}
+/// The delay d in [0, max_delay] that best explains `lagging`(t) = `leading`(t - d) over the rows
+/// with t in [t0, t1), by least squares on a grid of step `res` (the peak of the cross-correlation
+/// for signals of equal amplitude). `leading` is interpolated between rows, so d need not be a
+/// whole number of cycles.
+inline double delayBetween(const Log& log, const std::string& leading, const std::string& lagging,
+                           double t0, double t1, double max_delay, double res) {
+  const auto& t = log["t"];
+  const auto& y = log[lagging];
+  double best_d = 0, best = 1e300;
+  for (double d = 0; d <= max_delay + 1e-12; d += res) {
+    double s = 0;
+    for (size_t i = 0; i < t.size(); ++i) {
+      if (t[i] < t0 || t[i] >= t1) continue;
+      const double e = y[i] - at(log, leading, t[i] - d);
+      s += e * e;
+    }
+    if (s < best) {
+      best = s;
+      best_d = d;
+    }
+  }
+  return best_d;
+}
+/// Number of 1 -> 0 transitions of the contact column from row time t0 on.
+inline int contactLossesAfter(const Log& log, double t0) {
+  const auto& t = log["t"];
+  const auto& c = log["contact"];
+  int n = 0;
+  for (size_t i = 1; i < c.size(); ++i) {
+    if (t[i] >= t0 && c[i - 1] > 0.5 && c[i] < 0.5) ++n;
+  }
+  return n;
 }
 
 }  // namespace forcelab::testing
