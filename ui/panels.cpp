@@ -54,6 +54,15 @@ const WidgetRect* findWidget(const UiModel& m, std::string_view id) {
   return nullptr;
 }
 
+void updateFromSnapshot(UiModel& m, const Snapshot& snap) {
+  if (!snap.controller.empty()) m.active = snap.controller;
+  m.mode = snap.mode;
+  m.f_m = snap.f_m;
+  m.contact = snap.contact;
+  m.run.t = snap.t;
+  m.run.safety_stop = snap.safety_stop;
+}
+
 FrameLayout computeLayout(int width, int height) {
   FrameLayout l;
   const float w = static_cast<float>(std::max(width, 64)),

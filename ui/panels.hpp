@@ -15,6 +15,7 @@
 #include "control/params.hpp"
 #include "control/types.hpp"
 #include "ui/plot.hpp"
+#include "ui/snapshot.hpp"
 
 namespace forcelab::control {
 struct StrategyInfo;
@@ -174,6 +175,11 @@ struct UiRequests {
   }
   void clear() { *this = UiRequests{}; }
 };
+
+/// Copies what a Snapshot knows into the model: active controller, SHybrid modes, MezForc,
+/// contact, time and safety stop. (Gains, history, timing and input come from the app's own
+/// state and telemetry.)
+void updateFromSnapshot(UiModel& m, const Snapshot& snap);
 
 /// Screen layout shared by the window and the offscreen path (pixels, top-left origin).
 struct FrameLayout {

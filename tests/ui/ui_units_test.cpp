@@ -89,6 +89,29 @@ TEST(Plot, NiceStepsAreOneTwoFiveTimesAPowerOfTen) {
   EXPECT_DOUBLE_EQ(niceStep(0, 5), 1);  // degenerate range: a usable step, not 0 or NaN
 }
 
+TEST(UiModel, TakesWhatTheSnapshotKnows) {
+  UiModel m;
+  m.active = "integral";
+  Snapshot s;
+  s.t = 1.25;
+  s.controller = "impact";
+  s.mode[2] = control::AxisMode::kForce;
+  s.f_m[2] = 9.5;
+  s.contact = true;
+  s.safety_stop = true;
+  updateFromSnapshot(m, s);
+  EXPECT_EQ(m.active, "impact");
+  EXPECT_EQ(m.mode[2], control::AxisMode::kForce);
+  EXPECT_EQ(m.mode[0], control::AxisMode::kPosition);
+  EXPECT_EQ(m.f_m[2], 9.5);
+  EXPECT_TRUE(m.contact);
+  EXPECT_EQ(m.run.t, 1.25);
+  EXPECT_TRUE(m.run.safety_stop);
+  s.controller.clear();  // an empty name (no controller yet) keeps the model's
+  updateFromSnapshot(m, s);
+  EXPECT_EQ(m.active, "impact");
+}
+
 TEST(Layout, PanelsAndViewTileTheFrame) {
   const FrameLayout l = computeLayout(1280, 800);
   EXPECT_EQ(l.view_x, static_cast<int>(l.control_size.x));
