@@ -2,9 +2,8 @@
 // loop (sleep, timing histograms, overrun accounting), the lock-free exchange, and the scripted
 // reader -> interpolator path. Counted by interposing glibc's malloc/calloc/realloc for the calling
 // thread (forwarding to __libc_malloc & co.; the rest of the program is unaffected), as in
-// tests/control/test_model_no_alloc.cpp. This is the one interposer in forcelab_tests_app: other
-// files of this binary can use forcelab_test_count_allocations()/forcelab_test_allocations().
-// Skipped under sanitizers, which own malloc.
+// tests/control/test_model_no_alloc.cpp (tests/common/alloc_counter.hpp, included once per test
+// program). Skipped under sanitizers, which own malloc.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -14,48 +13,8 @@
 #include "app/gamepad.hpp"
 #include "app/rt.hpp"
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define FORCELAB_COUNT_MALLOC 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-#define FORCELAB_COUNT_MALLOC 0
-#endif
-#endif
-#if !defined(FORCELAB_COUNT_MALLOC) && defined(__GLIBC__)
-#define FORCELAB_COUNT_MALLOC 1
-#endif
-#ifndef FORCELAB_COUNT_MALLOC
-#define FORCELAB_COUNT_MALLOC 0
-#endif
-
-#if FORCELAB_COUNT_MALLOC
-namespace {
-thread_local bool g_counting = false;
-thread_local long g_allocations = 0;
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t s) {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(n, s);
-}
-void* realloc(void* p, std::size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(p, n);
-}
-/// For other tests in this binary: count (or stop counting) the calling thread's allocations.
-void forcelab_test_count_allocations(bool on) { g_counting = on; }
-long forcelab_test_allocations() { return g_allocations; }
-}
-#endif
+#define FORCELAB_DEFINE_MALLOC_HOOKS
+#include "common/alloc_counter.hpp"
 
 using namespace forcelab::app;
 

@@ -11,46 +11,8 @@
 #include "control/arm_model.hpp"
 #include "control/sgtoft.hpp"
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define FORCELAB_COUNT_MALLOC 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-#define FORCELAB_COUNT_MALLOC 0
-#endif
-#endif
-#if !defined(FORCELAB_COUNT_MALLOC) && defined(__GLIBC__)
-#define FORCELAB_COUNT_MALLOC 1
-#endif
-#ifndef FORCELAB_COUNT_MALLOC
-#define FORCELAB_COUNT_MALLOC 0
-#endif
-
-#if FORCELAB_COUNT_MALLOC
-namespace {
-// Trivial thread_local in the executable: static TLS, no allocation to reach it.
-thread_local bool g_counting = false;
-thread_local long g_allocations = 0;
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t s) {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(n, s);
-}
-void* realloc(void* p, std::size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(p, n);
-}
-}
-#endif
+#define FORCELAB_DEFINE_MALLOC_HOOKS
+#include "common/alloc_counter.hpp"
 
 namespace forcelab::control {
 namespace {

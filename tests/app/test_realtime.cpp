@@ -1,0 +1,162 @@
+// The real-time path: the periodic control thread running the simulation while another thread
+// plays the UI (frames, telemetry, requests). These tests also run under ThreadSanitizer in CI.
+// And the control cycle itself performs no heap allocation.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "app/live_session.hpp"
+#include "app/scenario.hpp"
+#include "app/simulation.hpp"
+#include "common/alloc_counter.hpp"
+#include "common/run_forcelab.hpp"
+
+namespace ft = forcelab::testing;
+using namespace forcelab;
+
+namespace {
+
+std::unique_ptr<app::Simulation> makeSim(const std::string& body) {
+  app::ScenarioError err;
+  auto sc = app::parseScenarioText(ft::scenarioText(body), ft::assetDir() + "/scenarios/t.yaml",
+                                   ft::assetDir(), err);
+  EXPECT_TRUE(sc) << err.str();
+  if (!sc) return nullptr;
+  std::string e;
+  auto sim = app::Simulation::create(*sc, e);
+  EXPECT_TRUE(sim) << e;
+  return sim;
+}
+
+const char* kPress =
+    "duration: 1.2\ncontroller: {type: integral}\ninput:\n  - {t: 0, axes: [0, 0, 0.5, 0, 0, "
+    "0]}\n";
+
+TEST(Realtime, PacedRunLogsTheSameBytesAsTheFastRun) {
+  // Same cycles on the simulated clock; only the pacing differs, so the log must not.
+  ft::TempDir a, b;
+  auto fast = ft::runScenario(a, ft::scenarioText(kPress));
+  auto paced = ft::runScenario(b, ft::scenarioText(kPress), "--realtime");
+  ASSERT_EQ(fast.result.status, 0) << fast.result.err;
+  ASSERT_EQ(paced.result.status, 0) << paced.result.err;
+  EXPECT_EQ(ft::readText(a.file("out/log.csv")), ft::readText(b.file("out/log.csv")));
+  // Paced: 1.2 s of simulation takes at least 1.2 s of wall time (the fast run far less).
+  EXPECT_GE(paced.summary["wall_s"].get<double>(), 1.15);
+}
+
+TEST(Realtime, SessionServesAUiThreadAndAppliesItsRequests) {
+  auto sim = makeSim(
+      "duration: 1.5\nrates: {control: 1000, physics: 3000}\ncontroller: {type: integral}\n"
+      "input:\n  - {t: 0, axes: [0, 0, 0.5, 0, 0, 0]}\n");
+  ASSERT_TRUE(sim);
+  app::LiveSession session(std::move(sim));
+  std::string err;
+  ASSERT_TRUE(session.start(true, err, true)) << err;
+  const auto* prop = control::findStrategy("proportional");
+  ASSERT_NE(prop, nullptr);
+  long frames = 0, samples = 0;
+  double last_t = -1;
+  bool monotonic = true, switched = false, bidir_sent = false;
+  app::LiveFrame f;
+  app::TelemetryPoint p;
+  while (session.running()) {
+    if (session.latest(f)) {
+      ++frames;
+      monotonic = monotonic && f.t >= last_t;
+      last_t = f.t;
+    }
+    while (session.popTelemetry(p)) ++samples;
+    if (!switched && f.t > 0.8) {
+      switched = session.requestSwitch(*prop, control::defaultParams(*prop));
+    }
+    if (!bidir_sent && f.t > 1.0) {
+      app::Request r;
+      r.kind = app::Request::Kind::kBidirectional;
+      r.flag = false;
+      bidir_sent = session.post(r);
+    }
+    session.collectRetired();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  session.join();
+  session.collectRetired();
+  EXPECT_TRUE(monotonic);
+  EXPECT_GT(frames, 50);    // 1.5 s of a 2 ms UI loop: hundreds, unless the exchange stalls
+  EXPECT_GT(samples, 500);  // 1500 cycles, the ring drops only when the reader is behind
+  ASSERT_TRUE(switched);
+  EXPECT_TRUE(bidir_sent);
+  auto sim2 = session.releaseSim();
+  const auto& log = sim2->log();
+  ASSERT_EQ(log.rows().size(), 1501u);
+  // The switch landed between cycles, after the UI asked for it (t > 0.8 s) and took effect.
+  const int integral = sim2->controllerIndex("integral");
+  const int proportional = sim2->controllerIndex("proportional");
+  EXPECT_EQ(log.rows().front().controller, integral);
+  EXPECT_EQ(log.rows().back().controller, proportional);
+  for (const auto& r : log.rows()) {
+    if (r.t < 0.8) EXPECT_EQ(r.controller, integral) << r.t;
+  }
+  EXPECT_FALSE(sim2->stack().hybrid().bidirectional());
+}
+
+TEST(Realtime, SigintEndsTheRunCleanlyAndWritesWholeRows) {
+  ft::TempDir d;
+  const std::string sc = d.file("s.yaml");
+  ft::writeText(sc,
+                ft::scenarioText("duration: 30\ninput:\n  - {t: 0, axes: [0, 0, 0.5, 0, 0, 0]}\n"));
+  const std::string cmd = "'" + ft::forcelabBin() + "' --headless --realtime --scenario '" + sc +
+                          "' --out '" + d.file("out") +
+                          "' 2>/dev/null & pid=$!; sleep 1; kill -INT $pid; wait $pid";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 0);
+  const auto log = ft::readLog(d.file("out/log.csv"));
+  const auto s = ft::readSummary(d.file("out/summary.json"));
+  ASSERT_FALSE(s.is_discarded());
+  EXPECT_TRUE(s["interrupted"].get<bool>());
+  // About 1 s of a 30 s run, and every row logged is in the file, whole.
+  EXPECT_GT(log.rows, 100u);
+  EXPECT_LT(log.rows, 3000u);
+  EXPECT_EQ(static_cast<long>(log.rows), s["cycles"].get<long>());
+  EXPECT_EQ(log["t"].size(), log.rows);
+  EXPECT_EQ(log["TrueForc[5]"].size(), log.rows);
+}
+
+TEST(Realtime, ControlCycleNeverAllocates) {
+#if !FORCELAB_COUNT_MALLOC
+  GTEST_SKIP() << "allocation counting needs glibc without sanitizers";
+#else
+  for (const auto& info : control::strategies()) {
+    // A gain event at 1 s on the strategy's first parameter (its default: the law continues).
+    const auto& p0 = info.params.front();
+    char ev[160];
+    std::snprintf(ev, sizeof ev, "events:\n  - {t: 1.0, gains: {%.*s: %.17g}}\n",
+                  static_cast<int>(p0.name.size()), p0.name.data(), p0.def[0]);
+    auto sim = makeSim(std::string("duration: 2\ncontroller: {type: ") + std::string(info.type) +
+                       "}\ninput:\n  - {t: 0, axes: [0, 0, 0.5, 0, 0, 0]}\n" + ev);
+    ASSERT_TRUE(sim) << info.type;
+    sim->cycle();  // first cycle outside the count (nothing lazily built may remain after it)
+    // Free motion, the impact, contact, an event: every branch of a press. Bullet grows its
+    // contact buffers once, in the step where the tool first touches the surface (they are
+    // kept afterwards); every other cycle, the controller's part included, must not allocate.
+    bool touched = false;
+    long first_contact = 0, elsewhere = 0;
+    while (!sim->finished()) {
+      const long n = ft::countAllocations([&] { sim->cycle(); });
+      const bool first = !touched && sim->world().truth().contact;
+      touched = touched || first;
+      (first ? first_contact : elsewhere) += n;
+    }
+    EXPECT_TRUE(touched) << info.type;
+    EXPECT_EQ(elsewhere, 0) << info.type;
+    // The once-only growth is small (a manifold array and solver pools): tens of blocks.
+    EXPECT_LT(first_contact, 64) << info.type;
+  }
+#endif
+}
+
+}  // namespace
