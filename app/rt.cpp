@@ -220,6 +220,14 @@ bool PeriodicThread::start(Work work, Watchdog watchdog, std::string& error) {
     error = "periodic thread '" + cfg_.name + "': no work function";
     return false;
   }
+  if (!std::isfinite(cfg_.spin_us) || cfg_.spin_us < 0 ||
+      cfg_.spin_us * 1e-6 * cfg_.rate_hz > 0.5) {
+    std::ostringstream s;
+    s << "periodic thread '" << cfg_.name << "': spin_us found " << cfg_.spin_us
+      << "; allowed 0 to half the period (" << 0.5e6 / cfg_.rate_hz << " us)";
+    error = s.str();
+    return false;
+  }
   if (cfg_.watchdog_overruns < 0) {
     error = "periodic thread '" + cfg_.name + "': watchdog_overruns found " +
             std::to_string(cfg_.watchdog_overruns) + "; allowed >= 0 (0: never)";
@@ -268,8 +276,15 @@ void PeriodicThread::loop() {
   std::int64_t deadline = monotonicNs();
   std::uint64_t period_index = 0, consecutive = 0;
 
+  const auto spin_ns = static_cast<std::int64_t>(std::max(0.0, cfg_.spin_us) * 1e3);
   while (!stop_.load(std::memory_order_acquire)) {
-    sleepUntil(deadline);
+    if (spin_ns > 0) {
+      sleepUntil(deadline - spin_ns);
+      while (monotonicNs() < deadline) {
+      }
+    } else {
+      sleepUntil(deadline);
+    }
     const std::int64_t start = monotonicNs();
     info.index = stats_.cycles.load(kRelaxed);
     info.period_index = period_index;

@@ -89,6 +89,9 @@ struct PeriodicConfig {
   int watchdog_overruns = 10;  // consecutive overruns that fire the watchdog (0: never)
   std::string name = "forcelab-rt";  // thread name (first 15 characters)
   bool quiet = false;                // no stderr warning when SCHED_FIFO / mlockall is refused
+  /// Sleep until this many microseconds before each deadline, then busy-wait to it: trades CPU
+  /// (spin_us * rate of one core) for the kernel's wake-up latency. 0: sleep only.
+  double spin_us = 0;
 };
 
 /// Result of asking for real-time scheduling.

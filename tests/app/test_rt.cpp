@@ -158,6 +158,26 @@ TEST(PeriodicThread, IsolatedOverrunsDoNotFireWatchdog) {
   EXPECT_LT(th.stats().max_consecutive_overruns.load(), 3u);
 }
 
+// The spin option (sleep to 50 us before the deadline, then busy-wait) keeps the same absolute
+// schedule: exactly 100 cycles, none started before its deadline.
+TEST(PeriodicThread, SpinBeforeDeadlineKeepsSchedule) {
+  auto c = config(2000);
+  c.spin_us = 50;
+  PeriodicThread th(c);
+  std::atomic<int> early{0};
+  std::string err;
+  ASSERT_TRUE(th.start(
+      [&](const CycleInfo& ci) {
+        if (ci.start_ns < ci.deadline_ns) early.fetch_add(1);
+        return ci.index + 1 < 100;
+      },
+      {}, err))
+      << err;
+  th.join();
+  EXPECT_EQ(th.stats().cycles.load(), 100u);
+  EXPECT_EQ(early.load(), 0);
+}
+
 // SCHED_FIFO: granted when running as root (CI), else refused with a one-line warning. Either way
 // the thread runs; the status says which.
 TEST(PeriodicThread, RealtimeStatusIsReported) {
@@ -186,6 +206,11 @@ TEST(PeriodicThread, RejectsBadConfig) {
   PeriodicThread b(config(1000));
   EXPECT_FALSE(b.start({}, {}, err));
   EXPECT_NE(err.find("no work"), std::string::npos) << err;
+  auto c = config(1000);
+  c.spin_us = 600;  // more than half of the 1000 us period
+  PeriodicThread d(c);
+  EXPECT_FALSE(d.start([](const CycleInfo&) { return false; }, {}, err));
+  EXPECT_NE(err.find("spin_us found 600"), std::string::npos) << err;
 }
 
 // Percentiles from the histogram: 1000 samples 1..1000 us at 0.25 us bins.
