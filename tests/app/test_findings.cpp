@@ -223,15 +223,17 @@ TEST(Findings, LowerFilterPoleMakesFilterForcTrailMezForc) {
 
 // Paper sec. 6.1, eq. 27: v = (p(t) - p(t - nT)) / nT is the mean velocity over the last n cycles,
 // i.e. the true velocity delayed by n T / 2 (exactly, for a velocity that is linear over nT). The
-// tool is driven back and forth along x in free space (square-wave stick, 0.3 s half-period: a
-// smooth velocity at the position loop's ~12 rad/s bandwidth), and MezXVel[0] is compared with
-// the central difference of MezP[0] (zero delay). Windows are set on joints 1-3 (the paper's
-// practice; the wrist keeps n = 3 because our light wrist goes unstable in free space with n = 5,
-// itself the same finding); x motion is mostly joints 2 and 3, but the wrist pitch (joint 5,
-// n = 3) compensates their orientation and moves the tool by ~0.15 m * qd5, so the measured delay
-// lies between 1.5 T and n T / 2. Checked: delay(n = 3) = 1.5 T = 5 ms within one cycle; delay(n =
-// 12) = 6 T = 20 ms within 25% (the wrist's share); and the difference grows by at least 2/3 of
-// the 4.5 T the joints' windows differ by.
+// tool is driven back and forth along x in free space (square-wave stick, 0.3 s half-period), and
+// MezXVel[0] (J times the eq. 27 joint velocities) is compared with the central difference of
+// MezP[0] (zero delay); the delay is the least-squares shift (cross-correlation peak), 0.2 ms grid.
+// The same n on all six joints, so every joint's share of the tool velocity is delayed alike (with
+// n only on joints 1-3 the fit follows the wrist's faster share and reads the wrist's window).
+// Soft Cartesian PD gains (Kp 600 N/m, Kv 8 N s/m, wrist 5 / 0.1): with the default Kv = 60-200
+// N s/m mapped through J^T onto the light wrist, n >= 4 on the wrist is unstable in free space
+// (tool-speed or force safety stop), the instability this finding is about, so it is kept out of
+// the lag measurement. Checked for n = 2 and 12: |delay - n T / 2| <= 10% of n T / 2 + T / 2 (the
+// velocity is not linear over 40 ms windows, which shortens the fitted delay a little: seen 3.5
+// and 19.0 ms against 3.3 and 20.0), and the delay grows by at least 80% of the 5 T predicted.
 TEST(Findings, LongerVelocityWindowLagsVelocityByHalfTheWindow) {
   const double T = 1.0 / 300;
   std::string in;
@@ -242,15 +244,16 @@ TEST(Findings, LongerVelocityWindowLagsVelocityByHalfTheWindow) {
     in += b;
   }
   double delay[2];
-  const int ns[2] = {3, 12};
+  const int ns[2] = {2, 12};
   for (int i = 0; i < 2; ++i) {
     char b[96];
-    std::snprintf(b, sizeof b, "filters: {velocity_window: [%d, %d, %d, 3, 3, 3]}\n", ns[i], ns[i],
-                  ns[i]);
+    std::snprintf(b, sizeof b, "filters: {velocity_window: %d}\n", ns[i]);
     ft::TempDir dir("forcelab-finding");
-    auto r =
-        ft::runScenario(dir, ft::scenarioText("duration: 2.4\n" + std::string(b) +
-                                              "controller: {type: cartesian_pd}\n" + input(in)));
+    auto r = ft::runScenario(
+        dir, ft::scenarioText("duration: 2.4\n" + std::string(b) +
+                              "controller: {type: cartesian_pd, gains: {Kp: [600, 600, 600, 5, 5, "
+                              "5], Kv: [8, 8, 8, 0.1, 0.1, 0.1]}}\n" +
+                              input(in)));
     ASSERT_EQ(r.result.status, 0) << r.result.err;
     // Central difference of the logged position: the zero-delay velocity reference.
     auto& p = r.log.col["MezP[0]"];
@@ -260,10 +263,10 @@ TEST(Findings, LongerVelocityWindowLagsVelocityByHalfTheWindow) {
     delay[i] = ft::delayBetween(r.log, "dMezP", "MezXVel[0]", 0.3, 2.3, 0.06, 0.0002);
     std::printf("[velocity window] n = %d: MezXVel lags d/dt MezP by %.2f ms (n T / 2 = %.2f ms)\n",
                 ns[i], 1e3 * delay[i], 1e3 * ns[i] * T / 2);
+    const double expect = ns[i] * T / 2;
+    EXPECT_NEAR(delay[i], expect, 0.1 * expect + T / 2);
   }
-  EXPECT_NEAR(delay[0], 1.5 * T, T);
-  EXPECT_NEAR(delay[1], 6 * T, 0.25 * 6 * T);
-  EXPECT_GT(delay[1] - delay[0], (2.0 / 3.0) * 4.5 * T);
+  EXPECT_GT(delay[1] - delay[0], 0.8 * 5 * T);
 }
 
 // Paper sec. 6.1: in contact the natural frequency is set by the environment's stiffness; as the
@@ -310,9 +313,10 @@ TEST(Findings, LongVelocityWindowDestabilisesStiffContact) {
 // F = f_m, so Lambda M^-1 (K dx - f_m) = 0: f_m = K (x_c - x_m), whatever M. That is eq. 1 with
 // f_c = K dx and Kfp = Lambda/M - 1 (F = (1 + Kfp) f_c - Kfp f_m): the impedance law is a
 // proportional force law whose reference is set by the position offset. The stick drives x_c 1 cm
-// past the surface and stops; checked: TrueForc_z = K (RefP_z - MezP_z) within 3% + 0.1 N (the
-// position offset is ~1 cm read from 16-bit resolvers, ~0.1 mm; the surface friction and noise
-// wander add ~0.1 N); and the proportional law given f_c = that force reaches it within the same.
+// past the surface and stops (0.1 m/s for 0.6 s; the gap is 5 cm); checked: TrueForc_z = K (RefP_z
+// - MezP_z) within 3% + 0.1 N (the position offset is ~1 cm read from 16-bit resolvers, ~0.1 mm;
+// the surface friction and noise wander add ~0.1 N); and the proportional law given f_c = that
+// force reaches it within the same.
 TEST(Findings, ImpedanceSteadyStateIsProportionalForceControl) {
   const auto list = ft::runForcelab("--list-controllers");
   for (const char* type : {"impedance_ss", "impedance"}) {
@@ -322,7 +326,7 @@ TEST(Findings, ImpedanceSteadyStateIsProportionalForceControl) {
   }
   for (const char* type : {"impedance_ss", "impedance"}) {
     const auto r = run("duration: 3.0\ncontroller: {type: " + std::string(type) +
-                       ", gains: {K: 1000}}\n" + input(z(0, 0.5) + z(0.6, 0)));
+                       ", gains: {K: [1000, 1000, 1000, 10, 10, 10]}}\n" + input(z(0, 0.5) + z(0.6, 0)));
     const double fm = ft::mean(ft::window(r.log, "TrueForc[2]", 2.5, 3.0));
     const double dx = ft::mean(ft::window(r.log, "RefP[2]", 2.5, 3.0)) -
                       ft::mean(ft::window(r.log, "MezP[2]", 2.5, 3.0));

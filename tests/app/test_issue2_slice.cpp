@@ -1,0 +1,135 @@
+// Issue 2's evidence through the real program and real Bullet: integral control beats an actuator
+// error, proportional control keeps exactly the error eq. 1 predicts for it, and the hybrid
+// switch changes mode once on contact under 0.1 N noise.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "app/urdf_loader.hpp"
+#include "common/run_forcelab.hpp"
+#include "control/arm_model.hpp"
+#include "control/task_math.hpp"
+#include "physics/world.hpp"
+
+namespace ft = forcelab::testing;
+using forcelab::control::Mat6;
+using forcelab::control::Vec6;
+
+namespace {
+
+const char* kPress = "input:\n  - {t: 0, axes: [0, 0, 0.5, 0, 0, 0]}\n";  // 0.1 m/s, then 10 N
+
+ft::ScenarioRun run(const std::string& body) {
+  ft::TempDir dir("forcelab-slice");
+  ft::ScenarioRun r = ft::runScenario(dir, ft::scenarioText(body));
+  EXPECT_EQ(r.result.status, 0) << r.result.err;
+  return r;
+}
+
+}  // namespace
+
+// Paper sec. 7: integral control "compensated for inaccuracies in the actuator torques, and
+// provided zero steady state error". With torque_scale 0.85 the arm also sags onto the table (the
+// missing 15% of gravity compensation, ~23 N at the tool): the integrator must absorb that too.
+// Tolerance 2% of 10 N on the mean of TrueForc (the simulator's own contact force) over 3-4 s:
+// contact at ~0.33 s, the slow pole ~s Kfi = 5 /s has decayed by e^-13 by then; the noise-driven
+// wander (~0.15 N std, correlation ~0.2 s) averages to ~0.04 N over 1 s. The force the controller
+// sees, MezForc, must be on the reference within 0.5% (0.05 N: the same wander): that separates
+// the control law's zero steady-state error from any sensing offset between MezForc and TrueForc.
+TEST(Issue2Slice, IntegralReachesReferenceDespiteTorqueScale) {
+  const auto r =
+      run("duration: 4.0\nactuator: {torque_scale: 0.85}\ncontroller: {type: integral}\n" +
+          std::string(kPress));
+  const double f = ft::mean(ft::window(r.log, "TrueForc[2]", 3.0, 4.0));
+  const double m = ft::mean(ft::window(r.log, "MezForc[2]", 3.0, 4.0));
+  std::printf("[slice] integral, torque_scale 0.85: TrueForc %.3f N, MezForc %.3f N (ref 10)\n", f,
+              m);
+  EXPECT_NEAR(m, 10.0, 0.05);
+  EXPECT_NEAR(f, 10.0, 0.2);
+  EXPECT_EQ(r.summary.value("contact_losses", -1), 0);
+}
+
+// Eq. 1 with an actuator that delivers s times the commanded torque. At rest (xdot = 0) the arm
+// delivers s (J^T F + g) and holds J^T f_m + g (f_m: the tool's force on the table, task frame),
+// so f_m = s F - (1 - s) J^-T g. Row z, with F_z = f_c + Kfp (f_c - f_m,z):
+//   f_m,z = (s (1 + Kfp) f_c + r_z) / (1 + s Kfp),  r = -(1 - s) J^-T g(q)
+// (the free axes' position errors only change rows x..rz). J and g come from the control model of
+// the same URDF at the final pose, found by inverse kinematics from the logged MezP (task frame:
+// z_task = -Z world). Tolerance 0.4 N (1.6% of ~25 N): the law uses MezForc, which differs from
+// TrueForc by the weight-compensation and bias residue (~0.2 N, entering times s Kfp / (1 + s Kfp)
+// = 0.3), the residual motion and noise wander (~0.1 N), and the pose from 16-bit resolvers (1e-4
+// rad, changing g by far less). A law without feedforward or without the s factor misses by
+// several N.
+TEST(Issue2Slice, ProportionalErrorMatchesEquation1) {
+  const double s = 0.85, Kfp = 0.5, fc = 10.0;
+  const auto r =
+      run("duration: 3.0\nactuator: {torque_scale: 0.85}\n"
+          "controller: {type: proportional, gains: {Kfp: 0.5}}\n" +
+          std::string(kPress));
+  ASSERT_GT(r.log.rows, 100u);
+  EXPECT_NEAR(ft::mean(ft::window(r.log, "RefForc[2]", 2.5, 3.0)), fc, 1e-9);
+  const double f = ft::mean(ft::window(r.log, "TrueForc[2]", 2.5, 3.0));
+
+  std::string err;
+  const auto desc =
+      forcelab::app::loadArm(ft::assetDir() + "/arms/ddarm2.urdf", "ft_sensor", "tool_tip", err);
+  ASSERT_TRUE(desc) << err;
+  const auto model = forcelab::control::buildModel(*desc);
+  forcelab::control::ArmData d;
+  const forcelab::control::Iso3 world_task =
+      forcelab::physics::taskFrame(forcelab::physics::SurfaceSpec{});
+  // Final pose in the world, from the last 0.5 s of MezP (mean: the tool is at rest).
+  Vec6 x;
+  for (int i = 0; i < 6; ++i)
+    x[i] = ft::mean(ft::window(r.log, "MezP[" + std::to_string(i) + "]", 2.5, 3.0));
+  forcelab::control::Iso3 task_tool = forcelab::control::Iso3::Identity();
+  task_tool.translation() = x.head<3>();
+  task_tool.linear() = forcelab::control::expRotation(x.tail<3>());
+  const forcelab::control::Iso3 target = world_task * task_tool;
+  Vec6 q;
+  q << 0.0, -0.3688, 1.1910, 0.0, 0.7486, 0.0;
+  for (int it = 0; it < 50; ++it) {
+    forcelab::control::fkj(model, d, q);
+    forcelab::control::invertJacobian(d, 1e-6);
+    const Vec6 e = forcelab::control::poseError(target, d.tool_pose);
+    q += d.Jinv * e;
+    if (e.norm() < 1e-10) break;
+  }
+  forcelab::control::fkj(model, d, q);
+  ASSERT_LT(forcelab::control::poseError(target, d.tool_pose).norm(), 1e-8);
+  forcelab::control::gravity(model, d, q);
+  Mat6 R6 = Mat6::Zero();
+  R6.topLeftCorner<3, 3>() = world_task.linear().transpose();
+  R6.bottomRightCorner<3, 3>() = world_task.linear().transpose();
+  const Mat6 J = R6 * d.J;  // task-frame Jacobian of the tool point
+  const Vec6 w = J.transpose().fullPivLu().solve(d.g);
+  const double r_z = -(1 - s) * w[2];
+  const double predicted = (s * (1 + Kfp) * fc + r_z) / (1 + s * Kfp);
+  std::printf(
+      "[slice] proportional Kfp 0.5, torque_scale 0.85: TrueForc %.3f N, MezForc %.3f N, "
+      "eq. 1 predicts %.3f N (r_z %.3f N)\n",
+      f, ft::mean(ft::window(r.log, "MezForc[2]", 2.5, 3.0)), predicted, r_z);
+  EXPECT_NEAR(f, predicted, 0.4);
+  EXPECT_GT(std::abs(f - fc), 1.0);  // a real steady-state error, not noise
+  EXPECT_EQ(r.summary.value("contact_losses", -1), 0);
+}
+
+// Paper sec. 6.4: 2 N to force control, 1 N back, so 0.1 N noise cannot chatter the switch.
+// Gentle approach (0.05 m/s: first force peak v sqrt(k m) ~ 16 N, no rebound below 1 N), 5 N
+// reference, 3 s: exactly one switch in summary.json and one 0 -> 1 transition of SHybrid[2].
+TEST(Issue2Slice, HybridSwitchChangesModeOnceUnderNoise) {
+  for (int seed = 1; seed <= 2; ++seed) {
+    const auto r = run("duration: 3.0\nseed: " + std::to_string(seed) +
+                       "\nsensor: {noise: 0.1}\ncontroller: {type: integral}\n"
+                       "input:\n  - {t: 0, axes: [0, 0, 0.25, 0, 0, 0]}\n");
+    EXPECT_EQ(r.summary.value("mode_switches", -1), 1);
+    const auto& sh = r.log["SHybrid[2]"];
+    int transitions = 0;
+    for (size_t i = 1; i < sh.size(); ++i) transitions += sh[i] != sh[i - 1];
+    EXPECT_EQ(transitions, 1);
+    EXPECT_EQ(sh.front(), 0);
+    EXPECT_EQ(sh.back(), 1);
+    EXPECT_EQ(r.summary.value("contact_losses", -1), 0);
+  }
+}
