@@ -325,8 +325,9 @@ TEST(Findings, ImpedanceSteadyStateIsProportionalForceControl) {
     }
   }
   for (const char* type : {"impedance_ss", "impedance"}) {
-    const auto r = run("duration: 3.0\ncontroller: {type: " + std::string(type) +
-                       ", gains: {K: [1000, 1000, 1000, 10, 10, 10]}}\n" + input(z(0, 0.5) + z(0.6, 0)));
+    const auto r =
+        run("duration: 3.0\ncontroller: {type: " + std::string(type) +
+            ", gains: {K: [1000, 1000, 1000, 10, 10, 10]}}\n" + input(z(0, 0.5) + z(0.6, 0)));
     const double fm = ft::mean(ft::window(r.log, "TrueForc[2]", 2.5, 3.0));
     const double dx = ft::mean(ft::window(r.log, "RefP[2]", 2.5, 3.0)) -
                       ft::mean(ft::window(r.log, "MezP[2]", 2.5, 3.0));
