@@ -28,6 +28,8 @@ constexpr const char* kUsage =
     "  --realtime          pace the run by the real-time control thread at the scenario's rates\n"
     "  --screenshot FILE   also render the last frame (3-D view and panels) offscreen to a PNG\n"
     "  --list-controllers  print the strategy catalogue\n"
+    "  --mapping FILE      gamepad and keyboard mapping (default assets/mappings/default.yaml)\n"
+    "  --gamecontrollerdb FILE  SDL community controller mappings to load\n"
     "Exit status: 0 finished, 1 other error, 2 invalid input, 3 a safety stop fired.\n";
 
 int usageError(const std::string& msg) {
@@ -101,6 +103,20 @@ int runCli(int argc, char** argv) {
       if (!value(o.scenario)) return usageError("--scenario needs a FILE");
     } else if (a == "--out") {
       if (!value(o.out)) return usageError("--out needs a DIR");
+    } else if (a == "--mapping") {
+      std::string path;
+      if (!value(path)) return usageError("--mapping needs a FILE");
+      MappingError me;
+      auto m = loadMapping(path, me);
+      if (!m) {
+        std::fprintf(stderr, "forcelab: %s\n", me.str().c_str());
+        return 2;
+      }
+      o.mapping = *m;
+    } else if (a == "--gamecontrollerdb") {
+      if (!value(o.controller_db)) return usageError("--gamecontrollerdb needs a FILE");
+      if (!std::filesystem::exists(o.controller_db))
+        return usageError("--gamecontrollerdb: no file " + o.controller_db);
     } else if (a == "--screenshot") {
       if (!value(o.screenshot)) return usageError("--screenshot needs a FILE.png");
     } else {

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "app/gamepad.hpp"
 #include "app/scenario.hpp"
 
 namespace forcelab::app {
@@ -10,6 +11,8 @@ namespace forcelab::app {
 struct Options {
   bool headless = false, realtime = false, list = false;
   std::string scenario, out, screenshot;
+  Mapping mapping = defaultMapping();  // gamepad and keyboard (desktop app)
+  std::string controller_db;           // SDL gamecontrollerdb.txt to load (desktop app)
 };
 
 /// Runs the scenario headless and writes DIR/log.csv and DIR/summary.json. Returns the exit

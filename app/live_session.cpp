@@ -138,12 +138,10 @@ bool LiveSession::work() noexcept {
   return !(stop_at_end_ && sim_->finished());
 }
 
-void LiveSession::publish() noexcept {
-  const Simulation& sim = *sim_;
+void fillFrame(LiveFrame& f, const Simulation& sim) noexcept {
   const control::ControlStack& stack = sim.stack();
   const control::CycleState& s = stack.state();
   const physics::GroundTruth& tr = sim.world().truth();
-  LiveFrame& f = frames_.writeBuffer();
   f.t = sim.time();
   f.cycles = sim.stats().cycles;
   f.link_pose = tr.link_pose;
@@ -165,11 +163,19 @@ void LiveSession::publish() noexcept {
   f.strategy = registryIndex(stack.info());
   f.gains = stack.params();
   f.routine_us = stack.routineUs();
+  f.physics_us = sim.physicsUs();
   f.safety = stack.safety().reason();
-  f.paused = paused_;
   f.finished = sim.finished();
   f.deflection = sim.lastReaderSample().axes;
   f.input_connected = sim.lastReaderSample().connected;
+}
+
+void LiveSession::publish() noexcept {
+  const control::CycleState& s = sim_->stack().state();
+  LiveFrame& f = frames_.writeBuffer();
+  // (the telemetry below is the same cycle's signals)
+  fillFrame(f, *sim_);
+  f.paused = paused_;
   frames_.publish();
 
   TelemetryPoint p;

@@ -42,6 +42,10 @@ struct LiveFrame {
   bool input_connected = false;
 };
 
+/// Fills a frame from a simulation (the control thread between cycles, or any thread while the
+/// simulation is not running).
+void fillFrame(LiveFrame& f, const Simulation& sim) noexcept;
+
 /// One telemetry sample per control cycle (the plots).
 struct TelemetryPoint {
   double t = 0;

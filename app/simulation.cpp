@@ -1,6 +1,7 @@
 #include "app/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -197,9 +198,13 @@ void Simulation::powerUp() {
   // The arm powers up on its joint brakes (the plant's hardware, not the controller): the sensor
   // is zeroed at rest before control starts, as on the real arm. Without this the start-up bias
   // would include the tool's inertial force while the arm accelerates.
-  constexpr double kBrakeTime = 0.1;                                       // s
+  // The brakes are a stiff, about critically damped joint PD on the start pose. With an
+  // inaccurate actuator (torque_scale < 1) they settle a little below q0; the bias is averaged
+  // over the last 0.2 s, when the arm is at rest (an arm still ringing would put the tool's
+  // inertial force into the bias).
+  constexpr double kBrakeTime = 0.5, kBiasFrom = 0.3;                      // s
   const Vec6 kb = (Vec6() << 8000, 8000, 4000, 400, 400, 200).finished();  // N m/rad
-  const Vec6 db = (Vec6() << 200, 200, 100, 5, 5, 2).finished();           // N m s/rad
+  const Vec6 db = (Vec6() << 800, 600, 250, 10, 8, 4).finished();          // N m s/rad
   const Vec6 q0 = sc_.arm.q0;
   control::ArmData d;
   control::GaugeVec sum = control::GaugeVec::Zero();
@@ -215,7 +220,7 @@ void Simulation::powerUp() {
       any_set_ = true;
       last_seq_ = g.seq;
       stack_.sensor().onSet(g);
-      if (world_->time() > 0.5 * kBrakeTime && stack_.sensor().newest().seq == g.seq) {
+      if (world_->time() > kBiasFrom && stack_.sensor().newest().seq == g.seq) {
         sum += g.counts;
         ++n;
         last = g;
@@ -311,6 +316,7 @@ void Simulation::cycle() noexcept {
   // produces goes to the interrupt handler (which drops one in `drop`).
   ++cycle_index_;
   const double t_next = static_cast<double>(cycle_index_) * dt_;
+  const auto t_phys = std::chrono::steady_clock::now();
   while (world_->time() - world_t0_ < t_next - 0.25 * world_->dt()) {
     world_->step(r.tau);
     control::StrainGaugeSet g;
@@ -320,6 +326,8 @@ void Simulation::cycle() noexcept {
       stack_.sensor().onSet(g);
     }
   }
+  physics_us_ =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_phys).count();
   t_ = t_next;
   ++stats_.cycles;
 }

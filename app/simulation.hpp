@@ -103,6 +103,8 @@ class Simulation {
   const RunStats& stats() const { return stats_; }
   const control::Iso3& worldToTask() const { return world_to_task_; }
   const std::string& activeController() const;
+  /// Wall time of the simulator steps in the last cycle, us.
+  double physicsUs() const { return physics_us_; }
 
  private:
   Simulation() = default;
@@ -129,6 +131,7 @@ class Simulation {
   std::optional<JoystickReader> reader_;
   RunLog log_;
   RunStats stats_;
+  double physics_us_ = 0;
   double world_t0_ = 0;  // simulator time when control starts (after the power-up on brakes)
   double t_ = 0, dt_ = 0;
   long cycle_index_ = 0, total_cycles_ = 0;

@@ -25,7 +25,10 @@ inline constexpr int kMaxParams = 12;
 
 /// Values of a strategy's parameters, indexed like its ParamSpec list. Fixed size: no allocation.
 struct ParamValues {
-  std::array<Vec6, kMaxParams> v{};
+  ParamValues() {
+    for (auto& x : v) x.setZero();  // Eigen leaves fixed-size matrices uninitialised
+  }
+  std::array<Vec6, kMaxParams> v;
   int n = 0;
 };
 

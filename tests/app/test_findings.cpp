@@ -388,37 +388,37 @@ TEST(Findings, ImpactControlSticksWhereProportionalAndIntegralBounce) {
 // ---- f. a faster control rate shrinks the impact overshoot --------------------------------------
 
 // Paper sec. 6.5: at impact the force rises at k v (here 1e5 N/m * 0.1 m/s = 1e4 N/s: 33 N per
-// 300 Hz cycle), so a 300 Hz loop learns of the impact only when it is mostly over. The control
-// action that can soften it is a high proportional gain, Kfp = 5: with instant feedback the
-// contact stiffness becomes k (1 + Kfp) and the first force peak v sqrt(k m / (1 + Kfp)) ~ 41 N
-// instead of the passive v sqrt(k m) ~ 100 N, but the quarter period is then only 6 ms, two 300 Hz
-// cycles. The loop's sampling is control, sensor and interpolator (the hybrid switch) together,
-// raised from 300/416/150 Hz to 3 kHz; physics 3 kHz -> 15 kHz. The first peak of TrueForc within
-// 60 ms of the first touch, divided by the approach speed at the touch (MezXVel_z, which differs a
-// little between rates), must fall by at least 15% at 3 kHz (seen ~25%), and 10 kHz must also be
-// below 300 Hz.
+// 300 Hz cycle), so a 300 Hz loop learns of the impact only when it is mostly over. The first
+// peak is passive, about v sqrt(k m) (the arm cannot stop itself: the paper's other point), and
+// the same at every rate. What the sampling decides is the controller's answer to it: with a high
+// proportional gain, Kfp = 5, the contact loop's quarter period is about 6 ms, two 300 Hz cycles,
+// so a 300 Hz loop reacts a cycle or two late, overshoots its correction and drives the arm back
+// into the surface harder than the first touch; a 3 kHz or 10 kHz loop reacts within the rise.
+// The loop's sampling is control, sensor and interpolator (the hybrid switch) together, raised
+// from 300/416/150 Hz; physics 3 kHz -> 15 kHz / 20 kHz. The impact overshoot is the largest
+// TrueForc over the whole transient (0.4 s from the first touch, bounces included). Measured
+// 170 N at 300 Hz, 85 N at 3 kHz, 78 N at 10 kHz: both faster rates must stay below 0.7 x the
+// 300 Hz value (a margin of about 0.2 over what was seen, on a bounce-to-bounce variation of a
+// few N between seeds).
 TEST(Findings, FasterControlRateShrinksImpactOvershoot) {
   struct Rate {
     const char* rates;
-    double peak_per_speed = 0;
+    double peak = 0;
   };
   Rate rs[3] = {{"{control: 300, sensor: 416, interpolator: 150, physics: 3000}"},
                 {"{control: 3000, sensor: 3000, interpolator: 3000, physics: 15000}"},
                 {"{control: 10000, sensor: 10000, interpolator: 10000, physics: 20000}"}};
   for (Rate& r : rs) {
     const auto o =
-        run("duration: 0.65\nsurface: {stiffness: 1.0e5}\nrates: " + std::string(r.rates) +
+        run("duration: 1.0\nsurface: {stiffness: 1.0e5}\nrates: " + std::string(r.rates) +
             "\nsafety: {max_force: 2000}\ncontroller: {type: proportional, gains: "
             "{Kfp: 5}}\n" +
             input(z(0, 0.5)));
     const double t0 = ft::firstTime(o.log, "contact");
     ASSERT_GT(t0, 0) << r.rates;
-    const double v = ft::at(o.log, "MezXVel[2]", t0 - 0.004);
-    const double peak = ft::maxOf(ft::window(o.log, "TrueForc[2]", t0, t0 + 0.06));
-    r.peak_per_speed = peak / v;
-    std::printf("[rate] %s: touch at %.4f s, speed %.4f m/s, first peak %.1f N, %.0f N/(m/s)\n",
-                r.rates, t0, v, peak, r.peak_per_speed);
+    r.peak = ft::maxOf(ft::window(o.log, "TrueForc[2]", t0, t0 + 0.4));
+    std::printf("[rate] %s: touch at %.4f s, impact transient peak %.1f N\n", r.rates, t0, r.peak);
   }
-  EXPECT_LT(rs[1].peak_per_speed, 0.85 * rs[0].peak_per_speed);
-  EXPECT_LT(rs[2].peak_per_speed, rs[0].peak_per_speed);
+  EXPECT_LT(rs[1].peak, 0.7 * rs[0].peak);
+  EXPECT_LT(rs[2].peak, 0.7 * rs[0].peak);
 }
