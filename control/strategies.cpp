@@ -148,9 +148,9 @@ std::vector<StrategyInfo> build() {
                  "Cartesian error stiffness: natural frequency sqrt(Kp) = 10 rad/s"},
                 {"Kv", "1/s", "1/s", Vec6::Constant(20), 0, 1e4,
                  "Cartesian error damping: ratio Kv / (2 sqrt(Kp)) = 1"},
-                {"obstacle", "m", "m", (Vec6() << 0.1, 0, -0.05, 0.02, 0, 0).finished(), -10, 10,
+                {"obstacle", "m", "m", (Vec6() << 0, 0.1, -0.05, 0.02, 0, 0).finished(), -10, 10,
                  "sphere obstacle: centre x y z in the task frame, then its radius (entries 5, 6 "
-                 "unused); default 10 cm along x of the start pose"},
+                 "unused); default 10 cm along y of the start pose"},
                 {"rho0", "m", "m", Vec6::Constant(0.05), 0, 10,
                  "influence distance from the obstacle's surface (first entry)"},
                 {"eta", "N m^3", "N m^3", Vec6::Constant(1.2e-4), 0, 1e3,

@@ -1,0 +1,122 @@
+// The registry holds every strategy the contract names; every default is inside its range; every
+// update is finite for random (also singular) states and touches no heap.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+
+#include "common/alloc_counter.hpp"
+#include "control/strategy.hpp"
+#include "strategy_fixture.hpp"
+
+namespace forcelab::testing {
+namespace {
+
+const char* const kContractTypes[] = {
+    "proportional", "integral",       "pi",           "pd",        "pd_filtered",
+    "lowpass2",     "impedance",      "impedance_ss", "joint_pid", "joint_computed_torque",
+    "cartesian_pd", "resolved_accel", "impact"};
+
+TEST(StrategyRegistry, EveryContractTypeIsRegistered) {
+  for (const char* t : kContractTypes) {
+    const control::StrategyInfo* info = control::findStrategy(t);
+    ASSERT_NE(info, nullptr) << t;
+    EXPECT_EQ(info->type, t);
+    EXPECT_NE(info->make, nullptr) << t;
+    EXPECT_FALSE(info->equation.empty()) << t;
+    EXPECT_LE(info->params.size(), static_cast<size_t>(control::kMaxParams)) << t;
+  }
+  EXPECT_EQ(control::findStrategy("no_such_law"), nullptr);
+  EXPECT_TRUE(control::findStrategy("joint_pid")->joint_space);
+  EXPECT_TRUE(control::findStrategy("joint_computed_torque")->joint_space);
+  EXPECT_FALSE(control::findStrategy("impedance")->hybrid);
+}
+
+TEST(StrategyRegistry, EveryDefaultLiesInsideItsRange) {
+  for (const auto& info : control::strategies()) {
+    for (const auto& spec : info.params) {
+      std::string msg;
+      EXPECT_TRUE(control::validateParam(spec, spec.def, msg))
+          << info.type << "." << spec.name << ": " << msg;
+      EXPECT_LT(spec.min, spec.max) << info.type << "." << spec.name;
+      EXPECT_FALSE(spec.doc.empty()) << info.type << "." << spec.name;
+    }
+  }
+}
+
+TEST(StrategyRegistry, ParameterNamesFollowThePaper) {
+  auto has = [](const char* t, const char* p) {
+    return control::paramIndex(*control::findStrategy(t), p) >= 0;
+  };
+  for (const char* p : {"M", "C", "K"}) {
+    EXPECT_TRUE(has("impedance", p));
+    EXPECT_TRUE(has("impedance_ss", p));
+  }
+  for (const char* p : {"Ktheta", "Komega", "Ki", "gravcomp"}) EXPECT_TRUE(has("joint_pid", p));
+  for (const char* p : {"Ktheta", "Komega"}) EXPECT_TRUE(has("joint_computed_torque", p));
+  for (const char* p : {"Kp", "Kv", "obstacle", "rho0", "eta"})
+    EXPECT_TRUE(has("resolved_accel", p));
+}
+
+void randomise(StrategyBench& b, std::mt19937& rng, bool singular) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vec6 q, qd, e;
+  for (int i = 0; i < 6; ++i) {
+    q[i] = 3 * u(rng);
+    qd[i] = 2 * u(rng);
+    e[i] = 0.05 * u(rng);
+  }
+  if (singular) q[4] = 0;  // wrist singularity
+  b.setJoints(q, qd);
+  b.holdCommands();
+  b.s.pose_c.translation() += e.head<3>();
+  b.s.pose_c.linear() = control::expRotation(e.tail<3>()) * b.s.pose.linear();
+  for (int i = 0; i < 6; ++i) {
+    b.s.xd_c[i] = 0.2 * u(rng);
+    b.s.f_m[i] = 20 * u(rng);
+    b.s.f_filt[i] = 20 * u(rng);
+    b.s.fdot[i] = 100 * u(rng);
+    b.s.f_c[i] = 10 * u(rng);
+    b.s.q_c[i] = q[i] + 0.05 * u(rng);
+    b.s.qd_c[i] = u(rng);
+    b.s.mode[i] = u(rng) > 0 ? control::AxisMode::kForce : control::AxisMode::kPosition;
+  }
+  b.s.tau_last = b.gravityTorque();
+  b.s.t += b.s.dt;
+}
+
+TEST(StrategyRegistry, EveryUpdateIsFiniteAndAllocatesNothing) {
+#if FORCELAB_COUNT_MALLOC
+  // The counter must see a heap allocation inside its region (else this test could not fail).
+  ASSERT_EQ(countAllocations([] {
+              void* p = std::malloc(16);
+              asm volatile("" : : "g"(p) : "memory");  // keep the pair from being elided
+              std::free(p);
+            }),
+            1);
+#endif
+  for (const auto& info : control::strategies()) {
+    StrategyBench b;
+    std::mt19937 rng(17);
+    const control::ParamValues p = control::defaultParams(info);
+    auto st = info.make();  // construction and configure() may allocate
+    st->configure(p);
+    int bad = 0;
+    const long n = countAllocations([&] {
+      for (int k = 0; k < 200; ++k) {
+        randomise(b, rng, k % 10 == 0);
+        if (k % 50 == 0) st->reset(b.s);
+        if (k % 37 == 0) st->setParams(p);
+        Vec6 tau = Vec6::Zero();
+        st->update(b.s, tau);
+        if (!tau.allFinite()) ++bad;
+        (void)st->internals();
+      }
+    });
+    EXPECT_EQ(bad, 0) << info.type;
+    EXPECT_EQ(n, 0) << info.type << " allocated in the control cycle";
+  }
+}
+
+}  // namespace
+}  // namespace forcelab::testing
