@@ -30,6 +30,8 @@ constexpr const char* kUsage =
     "  --list-controllers  print the strategy catalogue\n"
     "  --mapping FILE      gamepad and keyboard mapping (default assets/mappings/default.yaml)\n"
     "  --gamecontrollerdb FILE  SDL community controller mappings to load\n"
+    "  --virtual-gamepad FILE   play a scripted SDL virtual gamepad (desktop app; tests, demos)\n"
+    "  (desktop app) --out DIR  write DIR/log.csv and DIR/summary.json when the window closes\n"
     "Exit status: 0 finished, 1 other error, 2 invalid input, 3 a safety stop fired.\n";
 
 int usageError(const std::string& msg) {
@@ -113,6 +115,8 @@ int runCli(int argc, char** argv) {
         return 2;
       }
       o.mapping = *m;
+    } else if (a == "--virtual-gamepad") {
+      if (!value(o.virtual_pad)) return usageError("--virtual-gamepad needs a FILE");
     } else if (a == "--gamecontrollerdb") {
       if (!value(o.controller_db)) return usageError("--gamecontrollerdb needs a FILE");
       if (!std::filesystem::exists(o.controller_db))
@@ -125,8 +129,8 @@ int runCli(int argc, char** argv) {
   }
   if (o.list) return listControllers();
   if (!o.headless) {
-    if (!o.out.empty() || o.realtime || !o.screenshot.empty())
-      return usageError("--out, --realtime and --screenshot go with --headless");
+    if (o.realtime || !o.screenshot.empty())
+      return usageError("--realtime and --screenshot go with --headless");
   } else if (o.out.empty()) {
     return usageError("--headless needs --out DIR");
   }

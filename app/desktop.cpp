@@ -10,6 +10,7 @@
 #include "app/headless.hpp"
 #include "app/live_session.hpp"
 #include "app/simulation.hpp"
+#include "app/virtual_pad.hpp"
 
 #ifdef FORCELAB_HAVE_UI
 #include "app/ui_bridge.hpp"
@@ -103,6 +104,19 @@ int runDesktop(const Scenario& first, const Options& o) {
       std::fprintf(stderr, "forcelab: %s\n", err.c_str());
   }
   win.on_event = [&dev](const SDL_Event& e) { dev.handleEvent(e); };
+  std::unique_ptr<VirtualPad> pad;
+  if (!o.virtual_pad.empty()) {
+    pad = VirtualPad::load(o.virtual_pad, err);
+    if (!pad) {
+      std::fprintf(stderr, "forcelab: %s\n", err.c_str());
+      return 2;
+    }
+    if (!pad->attach(err)) {
+      std::fprintf(stderr, "forcelab: %s\n", err.c_str());
+      return 1;
+    }
+  }
+  const auto t_start = std::chrono::steady_clock::now();
 
   LiveInput input;
   Loaded run;
@@ -136,7 +150,10 @@ int runDesktop(const Scenario& first, const Options& o) {
     message = "switched to " + std::string(info.type) + " (eq. " + std::string(info.equation) + ")";
   };
 
-  while (win.pollEvents() && !stop_signals::requested()) {
+  while (!stop_signals::requested()) {
+    if (pad)
+      pad->play(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+    if (!win.pollEvents()) break;
     // Input: the device is read here and published to the control thread's 30 Hz reader.
     const InputSample in = dev.read();
     input.publish(in.axes, in.connected || in.keyboard);
@@ -237,6 +254,12 @@ int runDesktop(const Scenario& first, const Options& o) {
   run.session->stop();
   run.session->collectRetired();
   stop_signals::restore();
+  if (!o.out.empty()) {
+    if (!run.session->sim().writeOutputs(o.out, err)) {
+      std::fprintf(stderr, "forcelab: %s\n", err.c_str());
+      return 1;
+    }
+  }
   return 0;
 }
 

@@ -13,6 +13,7 @@ struct Options {
   std::string scenario, out, screenshot;
   Mapping mapping = defaultMapping();  // gamepad and keyboard (desktop app)
   std::string controller_db;           // SDL gamecontrollerdb.txt to load (desktop app)
+  std::string virtual_pad;             // scripted SDL virtual gamepad (desktop app)
 };
 
 /// Runs the scenario headless and writes DIR/log.csv and DIR/summary.json. Returns the exit

@@ -1,0 +1,43 @@
+// A scripted SDL virtual gamepad inside the desktop app (--virtual-gamepad FILE): it plugs a
+// virtual game controller into SDL and plays a timeline of stick, trigger and button changes on
+// wall time, so the whole input path (SDL's events, the mapping, the dead zone, the 30 Hz reader,
+// the 150 Hz interpolator, buttons to strategy switches) runs exactly as with a real pad. Used by
+// the app's end-to-end test under Xvfb, and for demos.
+//
+// File: one step per line, '#' comments:
+//   T axis NAME VALUE     NAME: leftx lefty rightx righty lefttrigger righttrigger; VALUE -1..1
+//   T press NAME          a button (a b x y back start leftshoulder rightshoulder dpup ...)
+//   T quit                closes the app as the window's close button does
+// T is seconds since the app started, non-decreasing.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace forcelab::app {
+
+class VirtualPad {
+ public:
+  /// Parses the file; on error returns nullptr with a one-line message naming file and line.
+  static std::unique_ptr<VirtualPad> load(const std::string& path, std::string& err);
+  ~VirtualPad();
+  /// Attaches the virtual controller (SDL's joystick subsystem must be initialised).
+  bool attach(std::string& err);
+  /// Applies every step due at `t` (s since start). Returns false once a quit step ran.
+  bool play(double t);
+
+ private:
+  struct Step {
+    double t;
+    enum class Kind { kAxis, kPress, kRelease, kQuit } kind;
+    int id;
+    double value;
+  };
+  std::vector<Step> steps_;
+  size_t next_ = 0;
+  void* joy_ = nullptr;  // SDL_Joystick*
+  int index_ = -1;
+};
+
+}  // namespace forcelab::app
