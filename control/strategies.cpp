@@ -105,9 +105,13 @@ std::vector<StrategyInfo> build() {
                // Lambda/M = 1.12 (measured). On z, 0 takes the model's Lambda_zz (12.6 kg at the
                // start pose): Kfp = Lambda/M - 1 = 0.26 on the contact force.
                {{"M", "kg", "kg m^2", lin_rot(10, 0.1), 1e-3, 1e4, "target inertia (eq. 10)"},
-                {"C", "N s/m", "N m s/rad", (Vec6() << 60, 60, 200, 2, 2, 2).finished(), 0, 1e5,
-                 "target damping; the torque gain is Lambda M^-1 C"},
-                {"K", "N/m", "N m/rad", (Vec6() << 1500, 1500, 1500, 40, 40, 40).finished(), 0,
+                // Rotations: J^T gains see the light wrist (joints 4-6: 0.013, 0.020, 0.00093
+                // kg m^2), so they must be small. Measured: 40 / 2 (cartesian_pd's) diverge within
+                // 50 ms once a rotation error appears (a stick roll, or a switch from joint_pid);
+                // 10 / 0.5 on rx, ry and 1 / 0.05 on rz track a 0.5 rad/s roll command.
+                {"C", "N s/m", "N m s/rad", (Vec6() << 60, 60, 200, 0.5, 0.5, 0.05).finished(), 0,
+                 1e5, "target damping; the torque gain is Lambda M^-1 C"},
+                {"K", "N/m", "N m/rad", (Vec6() << 1500, 1500, 1500, 10, 10, 1).finished(), 0,
                  1e6, "target stiffness; the torque gain is Lambda M^-1 K"},
                 {"Lambda", "kg", "kg m^2", (Vec6() << 10, 10, 0, 0.1, 0.1, 0.1).finished(), 0, 1e4,
                  "constant diagonal Cartesian inertia; 0: the model's J^-T D J^-1 diagonal at the "
