@@ -173,3 +173,25 @@ TEST(Headless, ProgramNeverDiesOfASignalOnGarbage) {
 }
 
 }  // namespace
+
+namespace {
+TEST(Headless, EveryShippedScenarioRuns) {
+  // Users learn from these files: each must parse and run. The one that shows the paper's gains
+  // failing on our arm ends in a safety stop (exit 3) by design; all others press on a surface
+  // (or, resolved_accel, move past an obstacle) and finish cleanly.
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(ft::assetDir() + "/scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++n;
+    ft::TempDir d;
+    auto r = ft::runForcelab("--headless --scenario '" + e.path().string() + "' --out '" +
+                             d.file("out") + "'");
+    const bool fails_by_design = e.path().filename() == "paper_gains_integral.yaml";
+    EXPECT_EQ(r.status, fails_by_design ? 3 : 0) << e.path() << ": " << r.err;
+    const auto s = ft::readSummary(d.file("out/summary.json"));
+    ASSERT_FALSE(s.is_discarded()) << e.path();
+    if (fails_by_design) EXPECT_EQ(s["safety_stop"], "contact force limit");
+  }
+  EXPECT_GE(n, 13);
+}
+}  // namespace

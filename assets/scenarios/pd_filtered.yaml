@@ -1,0 +1,9 @@
+# Filtered PD force control (eq. 5) with the paper's gains (Kfp 0.5, Kfd 0.01, a 10): no better than proportional; lower filters.force_cutoff and watch Filter_Forc trail MezForc.
+duration: 4.0
+seed: 1
+arm: {model: assets/arms/ddarm2.urdf}
+surface: {stiffness: 1.0e4, damping: 20, friction: 0.3}
+controller: {type: pd_filtered}
+hybrid: {force_axes: [z], to_force: 2.0, from_force: 1.0, switching: bidirectional}
+input:
+  - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}    # 0.1 m/s down in free space, 10 N once in contact
