@@ -270,6 +270,11 @@ void Simulation::recordCycleTime(double us) noexcept {
 
 void Simulation::cycle() noexcept {
   if (finished()) return;
+  controlStep();
+  plantStep();
+}
+
+void Simulation::controlStep() noexcept {
   // The 30 Hz joystick reader, on the controller's clock.
   ReaderSample rs;
   if (reader_->poll(t_, rs)) stack_.pushDeflection(rs.axes);
@@ -311,14 +316,17 @@ void Simulation::cycle() noexcept {
   row.controller = active_name_;
   row.safety = static_cast<std::uint8_t>(r.safety);
   log_.append(row);
+}
 
+void Simulation::plantStep() noexcept {
+  const control::Vec6& tau = stack_.result().tau;
   // Actuators and plant until the next control instant. Every strain-gauge set the sensor
   // produces goes to the interrupt handler (which drops one in `drop`).
   ++cycle_index_;
   const double t_next = static_cast<double>(cycle_index_) * dt_;
   const auto t_phys = std::chrono::steady_clock::now();
   while (world_->time() - world_t0_ < t_next - 0.25 * world_->dt()) {
-    world_->step(r.tau);
+    world_->step(tau);
     control::StrainGaugeSet g;
     if (world_->latestGauges(g) && (!any_set_ || g.seq != last_seq_)) {
       any_set_ = true;

@@ -61,6 +61,11 @@ class Simulation {
   /// One control cycle: reader tick, events, sensor hand-over, controller, actuators, physics
   /// steps up to the next cycle, log. Real-time safe after create().
   void cycle() noexcept;
+  /// The two halves of cycle(), for tests that look at one of them: the controller's side
+  /// (reader tick, events, ControlStack::cycle, statistics, log row) and the plant's (the
+  /// actuators and simulator steps up to the next cycle, the sensor sets, the clock).
+  void controlStep() noexcept;
+  void plantStep() noexcept;
   bool finished() const { return cycle_index_ >= total_cycles_; }
   double time() const { return t_; }
   long totalCycles() const { return total_cycles_; }

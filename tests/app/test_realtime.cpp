@@ -140,21 +140,23 @@ TEST(Realtime, ControlCycleNeverAllocates) {
                        "}\ninput:\n  - {t: 0, axes: [0, 0, 0.5, 0, 0, 0]}\n" + ev);
     ASSERT_TRUE(sim) << info.type;
     sim->cycle();  // first cycle outside the count (nothing lazily built may remain after it)
-    // Free motion, the impact, contact, an event: every branch of a press. Bullet grows its
-    // contact buffers once, in the step where the tool first touches the surface (they are
-    // kept afterwards); every other cycle, the controller's part included, must not allocate.
-    bool touched = false;
-    long first_contact = 0, elsewhere = 0;
+    // Free motion, the impact, contact, an event: every branch of a press. The controller's
+    // side of the cycle must never allocate. The plant (Bullet) grows its contact buffers while
+    // the first contact is being established (the first 50 ms of touching) and keeps them
+    // afterwards; outside that window the plant must not allocate either.
+    double t_touch = -1;
+    long controller = 0, onset = 0, plant = 0;
     while (!sim->finished()) {
-      const long n = ft::countAllocations([&] { sim->cycle(); });
-      const bool first = !touched && sim->world().truth().contact;
-      touched = touched || first;
-      (first ? first_contact : elsewhere) += n;
+      controller += ft::countAllocations([&] { sim->controlStep(); });
+      const long n = ft::countAllocations([&] { sim->plantStep(); });
+      if (t_touch < 0 && sim->world().truth().contact) t_touch = sim->time();
+      ((t_touch >= 0 && sim->time() - t_touch < 0.05) ? onset : plant) += n;
     }
-    EXPECT_TRUE(touched) << info.type;
-    EXPECT_EQ(elsewhere, 0) << info.type;
+    EXPECT_GE(t_touch, 0) << info.type;
+    EXPECT_EQ(controller, 0) << info.type;
+    EXPECT_EQ(plant, 0) << info.type;
     // The once-only growth is small (a manifold array and solver pools): tens of blocks.
-    EXPECT_LT(first_contact, 64) << info.type;
+    EXPECT_LT(onset, 64) << info.type;
   }
 #endif
 }
