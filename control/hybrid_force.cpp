@@ -21,18 +21,19 @@ ParamSpec kvSpec() {
       "Kv",
       "N s/m",
       "N m s/rad",
-      (Vec6() << 60, 60, 200, 2, 2, 2).finished(),
+      (Vec6() << 60, 60, 200, 1, 1, 0.1).finished(),
       0,
       5000,
       "active damping on force axes and velocity gain on free axes (eq. 1-6, 25); paper used 10 "
-      "N s/m on the real arm"};
+      "N s/m on the real arm. Rotational defaults are small because the wrist is light (joint 6: "
+      "0.001 kg m^2): Kv T / I must stay well below 2 at 300 Hz"};
 }
 
 ParamSpec kpSpec() {
   return {"Kp",
           "N/m",
           "N m/rad",
-          (Vec6() << 1500, 1500, 1500, 40, 40, 40).finished(),
+          (Vec6() << 1500, 1500, 1500, 30, 30, 3).finished(),
           0,
           1e5,
           "position stiffness on free (position-controlled) axes (eq. 25)"};
