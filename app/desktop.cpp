@@ -174,7 +174,7 @@ int runDesktop(const Scenario& first, const Options& o) {
     }
     if (in.has(Action::kToggleSwitching)) post(Request::Kind::kBidirectional, !frame.bidirectional);
     if (in.has(Action::kZeroSensor)) post(Request::Kind::kZeroSensor);
-    if (in.has(Action::kStop)) post(Request::Kind::kPause);
+    if (in.has(Action::kStop)) post(Request::Kind::kSafetyStop);
 
     // Frame and telemetry from the control thread.
     run.session->latest(frame);

@@ -114,6 +114,9 @@ void LiveSession::apply(const Request& r) noexcept {
     case Request::Kind::kStop:
       stop_.store(true, std::memory_order_relaxed);
       break;
+    case Request::Kind::kSafetyStop:
+      stack.tripSafety(control::SafetyReason::kOperator);
+      break;
   }
 }
 

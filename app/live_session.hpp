@@ -64,6 +64,7 @@ struct Request {
     kResume,
     kStep,
     kStop,
+    kSafetyStop,  // the operator's stop button: a safety stop that holds the arm
   } kind = Kind::kPause;
   control::Strategy* strategy = nullptr;  // kSwitch: ownership passes to the control thread
   const control::StrategyInfo* info = nullptr;

@@ -16,13 +16,21 @@ cmake -S . -B build "${GEN[@]}" -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$JOBS"
 
 step "Tests (Release)"
-run_ctest() {
-  if command -v xvfb-run >/dev/null; then
-    xvfb-run -a -s "-screen 0 1280x800x24" ctest "$@"
-  else
-    ctest "$@"
-  fi
-}
+# A virtual X display for the window tests (the OSMesa tests need none).
+XVFB_PID=""
+if [ -z "${DISPLAY:-}" ] && command -v Xvfb >/dev/null; then
+  for n in $(seq 91 120); do
+    [ -e "/tmp/.X11-unix/X$n" ] || [ -e "/tmp/.X$n-lock" ] && continue
+    Xvfb ":$n" -screen 0 1280x800x24 -nolisten tcp >/dev/null 2>&1 &
+    XVFB_PID=$!
+    export DISPLAY=":$n"
+    break
+  done
+  sleep 1
+fi
+cleanup() { [ -n "$XVFB_PID" ] && kill "$XVFB_PID" 2>/dev/null || true; }
+trap cleanup EXIT
+run_ctest() { ctest "$@"; }
 run_ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
 
 step "AddressSanitizer + UndefinedBehaviorSanitizer (clang; the same build serves the fuzzer)"

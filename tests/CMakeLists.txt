@@ -2,7 +2,6 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test program per module folder: tests/<module>/*.cpp -> forcelab_tests_<module>.
-set(FORCELAB_TEST_ENV "FORCELAB_BIN=$<TARGET_FILE:forcelab>;FORCELAB_ASSETS=${FORCELAB_ASSET_DIR};FORCELAB_SOURCE=${PROJECT_SOURCE_DIR}")
 foreach(module control physics app input ui)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT _src)
@@ -19,7 +18,10 @@ foreach(module control physics app input ui)
     target_link_libraries(${_t} PRIVATE forcelab_ui)
   endif()
   add_dependencies(${_t} forcelab)
-  gtest_discover_tests(${_t} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${FORCELAB_TEST_ENV}" LABELS ${module})
+  # Tests that run the real program find it, and the assets, through these.
+  target_compile_definitions(${_t} PRIVATE FORCELAB_TEST_BIN="$<TARGET_FILE:forcelab>"
+                             FORCELAB_TEST_SOURCE="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${_t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
 endforeach()
 
 if(FORCELAB_BUILD_BENCH)

@@ -1,5 +1,6 @@
 // Helpers for tests that run the real forcelab program: write a scenario, run it, read its outputs.
-// The test programs get FORCELAB_BIN, FORCELAB_ASSETS and FORCELAB_SOURCE from CTest.
+// Where the program and assets are is compiled in; FORCELAB_BIN, FORCELAB_ASSETS and
+// FORCELAB_SOURCE override it.
 #pragma once
 
 #include <sys/wait.h>
@@ -22,9 +23,17 @@ inline std::string env(const char* name, const char* fallback = "") {
   const char* v = std::getenv(name);
   return v ? v : fallback;
 }
-inline std::string forcelabBin() { return env("FORCELAB_BIN", "build/bin/forcelab"); }
-inline std::string assetDir() { return env("FORCELAB_ASSETS", "assets"); }
-inline std::string sourceDir() { return env("FORCELAB_SOURCE", "."); }
+// The build compiles in where the program and the assets are (tests/CMakeLists.txt); the
+// environment variables override them (to test another build of the program).
+#ifndef FORCELAB_TEST_BIN
+#define FORCELAB_TEST_BIN "build/bin/forcelab"
+#endif
+#ifndef FORCELAB_TEST_SOURCE
+#define FORCELAB_TEST_SOURCE "."
+#endif
+inline std::string forcelabBin() { return env("FORCELAB_BIN", FORCELAB_TEST_BIN); }
+inline std::string assetDir() { return env("FORCELAB_ASSETS", FORCELAB_ASSET_DIR); }
+inline std::string sourceDir() { return env("FORCELAB_SOURCE", FORCELAB_TEST_SOURCE); }
 
 /// A fresh temporary folder, removed at destruction.
 struct TempDir {
