@@ -110,7 +110,12 @@ bool VirtualPad::attach(std::string& err) {
 bool VirtualPad::play(double t) {
   auto* j = static_cast<SDL_Joystick*>(joy_);
   bool go_on = true;
+  ++calls_since_press_;
   while (next_ < steps_.size() && steps_[next_].t <= t) {
+    // SDL turns a virtual button's state into an event when it next pumps; a press and its
+    // release within one pump would coalesce into no event at all, so a release waits until the
+    // app has run a few frames (pumps) since the press, however slow its frames are.
+    if (steps_[next_].kind == Step::Kind::kRelease && calls_since_press_ < 3) break;
     const Step& s = steps_[next_++];
     switch (s.kind) {
       case Step::Kind::kAxis: {
@@ -123,6 +128,7 @@ bool VirtualPad::play(double t) {
       }
       case Step::Kind::kPress:
         if (j) SDL_JoystickSetVirtualButton(j, s.id, 1);
+        calls_since_press_ = 0;
         break;
       case Step::Kind::kRelease:
         if (j) SDL_JoystickSetVirtualButton(j, s.id, 0);

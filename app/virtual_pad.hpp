@@ -24,7 +24,8 @@ class VirtualPad {
   ~VirtualPad();
   /// Attaches the virtual controller (SDL's joystick subsystem must be initialised).
   bool attach(std::string& err);
-  /// Applies every step due at `t` (s since start). Returns false once a quit step ran.
+  /// Applies every step due at `t` (s since start); call once per frame. Returns false once a
+  /// quit step ran.
   bool play(double t);
 
  private:
@@ -36,6 +37,7 @@ class VirtualPad {
   };
   std::vector<Step> steps_;
   size_t next_ = 0;
+  int calls_since_press_ = 1000;
   void* joy_ = nullptr;  // SDL_Joystick*
   int index_ = -1;
 };
