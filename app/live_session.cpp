@@ -35,6 +35,9 @@ bool LiveSession::start(bool stop_at_end, std::string& err, bool quiet) {
   pc.rate_hz = sim_->scenario().rates.control;
   pc.watchdog_overruns = sim_->scenario().safety.overrun_limit;
   pc.quiet = quiet;
+  // Above a few kHz the kernel's wake-up latency (about 20 us here) is a large part of the
+  // period: sleep until 20 us before the deadline, then spin.
+  if (pc.rate_hz >= 2000) pc.spin_us = 20;
   thread_ = std::make_unique<PeriodicThread>(pc);
   return thread_->start(
       [this](const CycleInfo&) { return work(); },
