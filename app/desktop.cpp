@@ -87,6 +87,9 @@ int strategyIndex(const std::string& type) {
 }  // namespace
 
 int runDesktop(const Scenario& first, const Options& o) {
+  // The gamepad keeps driving when another window has the focus (a teleoperator looks at other
+  // tools too); SDL's default drops joystick events in the background.
+  SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
   ui::Window win;
   ui::WindowOptions wo;
   wo.title = "forcelab - " + first.file;
