@@ -9,7 +9,7 @@ PACKAGES=(
   libsdl2-dev libimgui-dev libosmesa6-dev libstb-dev
   liburdfdom-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  xvfb xauth
+  xvfb xauth libgl1-mesa-dri libglx-mesa0
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -19,5 +19,5 @@ if [ ${#missing[@]} -gt 0 ]; then
   SUDO=""
   [ "$(id -u)" -ne 0 ] && SUDO="sudo"
   $SUDO apt-get update -q
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q "${missing[@]}"
 fi
