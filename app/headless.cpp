@@ -42,7 +42,7 @@ int runHeadless(const Scenario& sc, const Options& o) {
   std::string err;
   std::unique_ptr<Simulation> sim = Simulation::create(sc, err);
   if (!sim) {
-    std::fprintf(stderr, "forcelab: %s\n", err.c_str());
+    std::fprintf(stderr, "forcelab: %s\n", oneLine(err).c_str());
     return 2;
   }
   stop_signals::install();

@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -25,7 +26,28 @@ std::string ScenarioError::str() const {
   s += ": ";
   if (!key.empty()) s += "key '" + key + "': ";
   s += message;
-  return s;
+  return oneLine(s);
+}
+
+std::string oneLine(const std::string& s) {
+  // Control characters quoted from the input are escaped, so a message stays one line.
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
 }
 
 std::string resolvePath(const std::string& rel, const std::string& scenario_dir,

@@ -187,6 +187,9 @@ struct ScenarioError {
   [[nodiscard]] std::string str() const;
 };
 
+/// `s` with control characters escaped (\n, \r, \xNN): messages that quote input stay one line.
+std::string oneLine(const std::string& s);
+
 /// Parses and validates. On error returns std::nullopt and fills `err`.
 /// `asset_dir` is forcelab's own asset folder (second place relative paths are looked up).
 std::optional<Scenario> parseScenario(const std::string& path, const std::string& asset_dir,

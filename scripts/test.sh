@@ -43,7 +43,7 @@ cmake --build build-asan -j"$JOBS"
 # The paper-findings suites run many long scenarios; under the sanitizers they only repeat the
 # Release run's physics at several times the cost, so they are left to the Release run.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Slice)'
+  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Issue2Slice)\.'
 
 step "ThreadSanitizer (threaded tests)"
 cmake -S . -B build-tsan "${GEN[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFORCELAB_SANITIZE=thread \

@@ -190,7 +190,9 @@ TEST(Headless, EveryShippedScenarioRuns) {
     EXPECT_EQ(r.status, fails_by_design ? 3 : 0) << e.path() << ": " << r.err;
     const auto s = ft::readSummary(d.file("out/summary.json"));
     ASSERT_FALSE(s.is_discarded()) << e.path();
-    if (fails_by_design) EXPECT_EQ(s["safety_stop"], "contact force limit");
+    if (fails_by_design) {
+      EXPECT_EQ(s["safety_stop"], "contact force limit");
+    }
   }
   EXPECT_GE(n, 13);
 }

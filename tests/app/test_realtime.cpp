@@ -98,7 +98,9 @@ TEST(Realtime, SessionServesAUiThreadAndAppliesItsRequests) {
   EXPECT_EQ(log.rows().front().controller, integral);
   EXPECT_EQ(log.rows().back().controller, proportional);
   for (const auto& r : log.rows()) {
-    if (r.t < 0.8) EXPECT_EQ(r.controller, integral) << r.t;
+    if (r.t < 0.8) {
+      EXPECT_EQ(r.controller, integral) << r.t;
+    }
   }
   EXPECT_FALSE(sim2->stack().hybrid().bidirectional());
 }
@@ -108,9 +110,14 @@ TEST(Realtime, SigintEndsTheRunCleanlyAndWritesWholeRows) {
   const std::string sc = d.file("s.yaml");
   ft::writeText(sc,
                 ft::scenarioText("duration: 30\ninput:\n  - {t: 0, axes: [0, 0, 0.5, 0, 0, 0]}\n"));
-  const std::string cmd = "'" + ft::forcelabBin() + "' --headless --realtime --scenario '" + sc +
-                          "' --out '" + d.file("out") +
-                          "' 2>/dev/null & pid=$!; sleep 1; kill -INT $pid; wait $pid";
+  // (Built by appending: GCC 12 warns falsely on "'" + std::string here, -Wrestrict.)
+  std::string cmd = "'";
+  cmd += ft::forcelabBin();
+  cmd += "' --headless --realtime --scenario '";
+  cmd += sc;
+  cmd += "' --out '";
+  cmd += d.file("out");
+  cmd += "' 2>/dev/null & pid=$!; sleep 1; kill -INT $pid; wait $pid";
   const int rc = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(rc));
   EXPECT_EQ(WEXITSTATUS(rc), 0);
