@@ -36,6 +36,23 @@ class HybridForceStrategy : public Strategy {
   Vec6 f_last_ = Vec6::Zero();
 };
 
+/// The four hooks every hybrid force law declares (its gains start at parameter BASE + 0; Kv and
+/// Kp follow at BASE and BASE + 1).
+#define FORCELAB_HYBRID_LAW(BASE)                                             \
+ protected:                                                                   \
+  double forceLaw(int i, const CycleState& s) noexcept override;              \
+  void startAxis(int i, const CycleState& s, double f_now) noexcept override; \
+  void readGains(const ParamValues& p) noexcept override;                     \
+  int sharedParamBase() const noexcept override { return BASE; }
+
+/// Keeps an integral term's contribution K * integ unchanged when its gain changes from `old_k`
+/// to `new_k` (a bumpless gain change). Axes with a zero new gain keep their state.
+inline void keepIntegralContribution(Vec6& integ, const Vec6& old_k, const Vec6& new_k) noexcept {
+  for (int i = 0; i < kAxes; ++i) {
+    if (new_k[i] > 0) integ[i] = integ[i] * old_k[i] / new_k[i];
+  }
+}
+
 /// Task wrench that the previous cycle's joint torques correspond to, f = J^-T (tau - g).
 /// Used for bumpless starts. Allocation-free.
 Vec6 taskWrenchOf(const CycleState& s, ArmData& d, const Vec6& tau);

@@ -33,9 +33,7 @@ void IntegralForce::setParams(const ParamValues& p) noexcept {
   // Keep the integral's contribution continuous when Kfi changes (bumpless gain change).
   const Vec6 old = Kfi_;
   HybridForceStrategy::setParams(p);
-  for (int i = 0; i < kAxes; ++i) {
-    if (Kfi_[i] > 0) integ_[i] = integ_[i] * old[i] / Kfi_[i];
-  }
+  keepIntegralContribution(integ_, old, Kfi_);
 }
 
 // ---- eq. 3: f = Kff f_c + Kfp (f_c - f_m) + Kfi integral(f_c - f_m) dt - Kv xdot_m -----------
@@ -57,9 +55,7 @@ double PiForce::forceLaw(int i, const CycleState& s) noexcept {
 void PiForce::setParams(const ParamValues& p) noexcept {
   const Vec6 old = Kfi_;
   HybridForceStrategy::setParams(p);
-  for (int i = 0; i < kAxes; ++i) {
-    if (Kfi_[i] > 0) integ_[i] = integ_[i] * old[i] / Kfi_[i];
-  }
+  keepIntegralContribution(integ_, old, Kfi_);
 }
 
 // ---- eq. 4: f = f_c + Kfp e + Kfd de/dt - Kv xdot_m, e = f_c - f_m (unfiltered) --------------

@@ -6,11 +6,7 @@
 namespace forcelab::control {
 
 class ProportionalForce final : public HybridForceStrategy {
- protected:
-  double forceLaw(int i, const CycleState& s) noexcept override;
-  void startAxis(int i, const CycleState& s, double f_now) noexcept override;
-  void readGains(const ParamValues& p) noexcept override;
-  int sharedParamBase() const noexcept override { return 1; }
+  FORCELAB_HYBRID_LAW(1)
 
  private:
   Vec6 Kfp_ = Vec6::Zero();
@@ -20,11 +16,7 @@ class IntegralForce final : public HybridForceStrategy {
  public:
   void setParams(const ParamValues& p) noexcept override;
 
- protected:
-  double forceLaw(int i, const CycleState& s) noexcept override;
-  void startAxis(int i, const CycleState& s, double f_now) noexcept override;
-  void readGains(const ParamValues& p) noexcept override;
-  int sharedParamBase() const noexcept override { return 2; }
+  FORCELAB_HYBRID_LAW(2)
 
  private:
   Vec6 Kfi_ = Vec6::Zero(), Kff_ = Vec6::Zero(), integ_ = Vec6::Zero();
@@ -34,44 +26,28 @@ class PiForce final : public HybridForceStrategy {
  public:
   void setParams(const ParamValues& p) noexcept override;
 
- protected:
-  double forceLaw(int i, const CycleState& s) noexcept override;
-  void startAxis(int i, const CycleState& s, double f_now) noexcept override;
-  void readGains(const ParamValues& p) noexcept override;
-  int sharedParamBase() const noexcept override { return 3; }
+  FORCELAB_HYBRID_LAW(3)
 
  private:
   Vec6 Kfp_ = Vec6::Zero(), Kfi_ = Vec6::Zero(), Kff_ = Vec6::Zero(), integ_ = Vec6::Zero();
 };
 
 class PdForce final : public HybridForceStrategy {
- protected:
-  double forceLaw(int i, const CycleState& s) noexcept override;
-  void startAxis(int i, const CycleState& s, double f_now) noexcept override;
-  void readGains(const ParamValues& p) noexcept override;
-  int sharedParamBase() const noexcept override { return 2; }
+  FORCELAB_HYBRID_LAW(2)
 
  private:
   Vec6 Kfp_ = Vec6::Zero(), Kfd_ = Vec6::Zero(), e_prev_ = Vec6::Zero();
 };
 
 class PdFilteredForce final : public HybridForceStrategy {
- protected:
-  double forceLaw(int i, const CycleState& s) noexcept override;
-  void startAxis(int i, const CycleState& s, double f_now) noexcept override;
-  void readGains(const ParamValues& p) noexcept override;
-  int sharedParamBase() const noexcept override { return 2; }
+  FORCELAB_HYBRID_LAW(2)
 
  private:
   Vec6 Kfp_ = Vec6::Zero(), Kfd_ = Vec6::Zero(), fc_prev_ = Vec6::Zero();
 };
 
 class Lowpass2Force final : public HybridForceStrategy {
- protected:
-  double forceLaw(int i, const CycleState& s) noexcept override;
-  void startAxis(int i, const CycleState& s, double f_now) noexcept override;
-  void readGains(const ParamValues& p) noexcept override;
-  int sharedParamBase() const noexcept override { return 2; }
+  FORCELAB_HYBRID_LAW(2)
 
  private:
   Vec6 Kfp_ = Vec6::Zero(), a_ = Vec6::Zero(), u_ = Vec6::Zero(), du_ = Vec6::Zero();

@@ -15,9 +15,7 @@ void ImpactForce::readGains(const ParamValues& p) noexcept {
 void ImpactForce::setParams(const ParamValues& p) noexcept {
   const Vec6 old = Kfi_;
   HybridForceStrategy::setParams(p);
-  for (int i = 0; i < kAxes; ++i) {
-    if (Kfi_[i] > 0 && integ_started_[i]) integ_[i] = integ_[i] * old[i] / Kfi_[i];
-  }
+  keepIntegralContribution(integ_, old, Kfi_);  // (an integral not started yet is 0: stays 0)
 }
 
 void ImpactForce::startAxis(int i, const CycleState& s, double) noexcept {

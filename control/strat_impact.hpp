@@ -11,11 +11,7 @@ class ImpactForce final : public HybridForceStrategy {
  public:
   void setParams(const ParamValues& p) noexcept override;
 
- protected:
-  double forceLaw(int i, const CycleState& s) noexcept override;
-  void startAxis(int i, const CycleState& s, double f_now) noexcept override;
-  void readGains(const ParamValues& p) noexcept override;
-  int sharedParamBase() const noexcept override { return 5; }
+  FORCELAB_HYBRID_LAW(5)
 
  private:
   Vec6 Kfp_ = Vec6::Zero(), Kfi_ = Vec6::Zero(), Kff_ = Vec6::Zero();
