@@ -225,10 +225,8 @@ int runDesktop(const Scenario& first, const Options& o) {
     }
     if (want_export && frame.paused) {
       std::string e;
-      const std::string dir = std::filesystem::path(export_path).parent_path().string();
       const bool ok = run.session->sim().log().writeCsv(export_path, e);
       message = ok ? "exported " + export_path : e;
-      (void)dir;
       want_export = false;
     }
     if (req.reset || req.load_scenario) {

@@ -123,7 +123,6 @@ class LiveSession {
   TelemetryRing<TelemetryPoint, 8192> telemetry_;
   bool paused_ = false, step_once_ = false, stop_at_end_ = true;
   std::atomic<bool> stop_{false};
-  double physics_us_ = 0;
 };
 
 }  // namespace forcelab::app

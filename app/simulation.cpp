@@ -293,7 +293,6 @@ void Simulation::controlStep() noexcept {
   prev_mode_ = s.mode;
   if (prev_contact_ && !truth.contact) ++stats_.contact_losses;
   prev_contact_ = truth.contact;
-  stats_.had_contact = stats_.had_contact || truth.contact;
   stats_.max_force = std::max(stats_.max_force, truth.contact_wrench_task.head<3>().norm());
   if (r.safety != control::SafetyReason::kNone && !stats_.safety) stats_.safety = r.safety;
 

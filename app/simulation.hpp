@@ -47,7 +47,6 @@ struct RunStats {
   long mode_switches = 0;
   long contact_losses = 0;
   double max_force = 0;  // N, largest true contact force norm
-  bool had_contact = false;
   std::optional<control::SafetyReason> safety;
   double wall_s = 0;
 };

@@ -22,24 +22,24 @@ struct ArmModel {
   std::array<Inertial, kJoints> link;
   Iso3 link6_to_sensor = Iso3::Identity();
   Iso3 link6_to_tool = Iso3::Identity();
-  Vec3 gravity = Vec3(0, 0, -9.81);        // m/s^2, world frame
-  Vec6 torque_limit = Vec6::Zero();         // N m, from URDF effort
-  double tool_mass = 0;                     // kg, beyond the sensing elements
-  Vec3 tool_com_sensor = Vec3::Zero();      // m, in the sensor frame
+  Vec3 gravity = Vec3(0, 0, -9.81);     // m/s^2, world frame
+  Vec6 torque_limit = Vec6::Zero();     // N m, from URDF effort
+  double tool_mass = 0;                 // kg, beyond the sensing elements
+  Vec3 tool_com_sensor = Vec3::Zero();  // m, in the sensor frame
 };
 
 struct ArmData {
-  std::array<Iso3, kJoints> link_pose;   // world <- link i frame
-  Iso3 sensor_pose = Iso3::Identity();   // world <- sensor frame
-  Iso3 tool_pose = Iso3::Identity();     // world <- tool point
-  Mat6 J = Mat6::Zero();                 // geometric Jacobian of the tool point, world frame
+  std::array<Iso3, kJoints> link_pose;  // world <- link i frame
+  Iso3 sensor_pose = Iso3::Identity();  // world <- sensor frame
+  Iso3 tool_pose = Iso3::Identity();    // world <- tool point
+  Mat6 J = Mat6::Zero();                // geometric Jacobian of the tool point, world frame
   Mat6 Jinv = Mat6::Zero();
-  double sigma_min = 0;                  // smallest singular value of J (after invertJacobian)
-  Vec6 tau = Vec6::Zero();               // output of rnea()
-  Vec6 g = Vec6::Zero();                 // output of gravity()
-  Mat6 M = Mat6::Zero();                 // output of massMatrix()
-  Mat6 Lambda = Mat6::Zero();            // output of cartesianInertia()
-  Vec6 jdot_qdot = Vec6::Zero();         // output of jdotQdot()
+  double sigma_min = 0;           // smallest singular value of J (after invertJacobian)
+  Vec6 tau = Vec6::Zero();        // output of rnea()
+  Vec6 g = Vec6::Zero();          // output of gravity()
+  Mat6 M = Mat6::Zero();          // output of massMatrix()
+  Mat6 Lambda = Mat6::Zero();     // output of cartesianInertia()
+  Vec6 jdot_qdot = Vec6::Zero();  // output of jdotQdot()
   // RNEA scratch
   std::array<Vec3, kJoints> w, dw, a, ac, f, n, z, p;
 };

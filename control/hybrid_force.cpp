@@ -39,8 +39,6 @@ ParamSpec kpSpec() {
           "position stiffness on free (position-controlled) axes (eq. 25)"};
 }
 
-void HybridForceStrategy::configure(const ParamValues& p) { setParams(p); }
-
 void HybridForceStrategy::setParams(const ParamValues& p) noexcept {
   const int b = sharedParamBase();
   Kv_ = p.v[b];

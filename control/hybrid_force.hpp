@@ -10,7 +10,6 @@ namespace forcelab::control {
 
 class HybridForceStrategy : public Strategy {
  public:
-  void configure(const ParamValues& p) override;
   void setParams(const ParamValues& p) noexcept override;
   void reset(const CycleState& s) noexcept override;
   void update(const CycleState& s, Vec6& tau) noexcept override;

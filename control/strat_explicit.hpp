@@ -57,7 +57,6 @@ class Lowpass2Force final : public HybridForceStrategy {
 /// Force axes are ignored (f_m = 0 in eq. 22 gives this law).
 class CartesianPd final : public Strategy {
  public:
-  void configure(const ParamValues& p) override { setParams(p); }
   void setParams(const ParamValues& p) noexcept override {
     Kp_ = p.v[0];
     Kv_ = p.v[1];

@@ -18,7 +18,6 @@ namespace forcelab::control {
 
 class ImpedanceFull final : public Strategy {
  public:
-  void configure(const ParamValues& p) override { setParams(p); }
   void setParams(const ParamValues& p) noexcept override;
   /// Stateless law: nothing to initialise, the first update is what eq. 20 demands.
   void reset(const CycleState&) noexcept override {}

@@ -20,7 +20,6 @@ namespace forcelab::control {
 
 class ImpedanceSteadyState final : public Strategy {
  public:
-  void configure(const ParamValues& p) override { setParams(p); }
   void setParams(const ParamValues& p) noexcept override;
   /// Samples the model's Lambda at the present pose for the axes with Lambda = 0. Otherwise
   /// stateless: the first update is what eq. 22 demands.

@@ -16,7 +16,6 @@ namespace forcelab::control {
 
 class JointComputedTorque final : public Strategy {
  public:
-  void configure(const ParamValues& p) override { setParams(p); }
   void setParams(const ParamValues& p) noexcept override {
     Kt_ = p.v[0];
     Kw_ = p.v[1];

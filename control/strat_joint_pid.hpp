@@ -17,7 +17,6 @@ namespace forcelab::control {
 
 class JointPid final : public Strategy {
  public:
-  void configure(const ParamValues& p) override { setParams(p); }
   /// Keeps the integral's torque Ki * int continuous when Ki changes.
   void setParams(const ParamValues& p) noexcept override;
   void reset(const CycleState& s) noexcept override;

@@ -26,7 +26,6 @@ class ResolvedAccel final : public Strategy {
   static constexpr double kMaxRepulsion = 50.0;  // m/s^2
   static constexpr double kMinRho = 1e-3;        // m
 
-  void configure(const ParamValues& p) override { setParams(p); }
   void setParams(const ParamValues& p) noexcept override;
   void reset(const CycleState&) noexcept override {}
   void update(const CycleState& s, Vec6& tau) noexcept override;

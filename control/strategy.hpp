@@ -57,8 +57,9 @@ struct StrategyInternals {
 class Strategy {
  public:
   virtual ~Strategy() = default;
-  /// Takes validated values (indexed like the spec list). Must not fail; may allocate.
-  virtual void configure(const ParamValues& p) = 0;
+  /// Takes validated values (indexed like the spec list). Must not fail; may allocate. The
+  /// default suits a law whose whole configuration is its gains.
+  virtual void configure(const ParamValues& p) { setParams(p); }
   /// Live gain change (already validated); real-time safe. Integrator states are kept so that
   /// a gain change is bumpless where the law permits.
   virtual void setParams(const ParamValues& p) noexcept = 0;
