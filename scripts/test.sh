@@ -50,7 +50,8 @@ CC=clang CXX=clang++ ./scripts/configure.sh build-asan -DCMAKE_BUILD_TYPE=RelWit
 cmake --build build-asan -j"$JOBS"
 # Every test again, except: the long physics suites (the paper's findings, Issue2Slice, the
 # Panda's findings and shipped scenarios, the free-axis law over 5 850 poses, the hybrid switch's
-# 10 s noise presses, 36 turns over the workspace), which under the sanitizers only repeat the
+# 10 s noise presses, 36 turns over the workspace),
+# which under the sanitizers only repeat the
 # Release run's physics at several times the cost; and Newcomer, which configures scratch CMake
 # folders (it tests the scripts, not our code).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
@@ -67,29 +68,35 @@ cmake --build build-tsan -j"$JOBS" --target forcelab forcelab_tests_threads
 TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan --output-on-failure --timeout 600 \
   -R '^(SpscQueue|TripleBuffer|TelemetryRing|PeriodicThread|StopSignals|Histogram|Realtime|SweepRunner)'
 
-step "Fuzzing the scenario parser for ${FUZZ_SECONDS} s"
-corpus=$(mktemp -d)
-cp assets/scenarios/*.yaml "$corpus"/
-for f in assets/scenarios/panda/*.yaml; do cp "$f" "$corpus/panda_$(basename "$f")"; done
-[ -d tests/fuzz/corpus ] && cp tests/fuzz/corpus/* "$corpus"/ 2>/dev/null || true
-# A crash, a sanitizer report or a leak fails CI. A timeout or out-of-memory does not, yet: yaml-cpp
-# 0.7's own parser (YAML::LoadAll) takes minutes on some malformed 700-byte inputs the fuzzer finds
-# (a known issue of forcelab's, in the README); the input is kept and named in the log.
-artifacts=$(mktemp -d)
-set +e
-(cd build-asan && ./bin/fuzz_scenario -max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 \
-  -max_len=65536 -timeout=10 -artifact_prefix="$artifacts/" "$corpus")
-fuzz_rc=$?
-set -e
-rm -rf "$corpus"
-if [ "$fuzz_rc" -ne 0 ]; then
-  if { compgen -G "$artifacts/timeout-*" || compgen -G "$artifacts/oom-*"; } >/dev/null &&
-    ! { compgen -G "$artifacts/crash-*" || compgen -G "$artifacts/leak-*"; } >/dev/null; then
-    echo "fuzz: a slow input in the YAML parser (not a crash): $(ls "$artifacts")"
+step "Fuzzing the parsers, ${FUZZ_SECONDS} s each"
+# One libFuzzer target per parser (tests/fuzz/fuzz_NAME.cpp), each from a corpus of the files it
+# reads (fuzz_corpus_NAME below). A crash, a sanitizer report, a leak, a timeout (one input over
+# 10 s) or an out-of-memory (2 GB) fails CI; the input is kept in the log's folder and named. Add a
+# target: its source, a fuzz_corpus_NAME function, and its name in FUZZ_TARGETS.
+FUZZ_TARGETS=${FUZZ_TARGETS:-scenario}
+fuzz_corpus_scenario() {
+  cp assets/scenarios/*.yaml "$1"/
+  for f in assets/scenarios/panda/*.yaml; do cp "$f" "$1/panda_$(basename "$f")"; done
+  cp assets/sessions/*.yaml "$1"/
+  for f in tests/fuzz/corpus/*; do [ -f "$f" ] && cp "$f" "$1"/; done
+}
+fuzz_failed=""
+for target in $FUZZ_TARGETS; do
+  corpus=$(mktemp -d)
+  artifacts=$(mktemp -d)
+  "fuzz_corpus_$target" "$corpus"
+  set +e
+  (cd build-asan && "./bin/fuzz_$target" -max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 \
+    -max_len=65536 -timeout=10 -artifact_prefix="$artifacts/" "$corpus")
+  rc=$?
+  set -e
+  rm -rf "$corpus"
+  if [ "$rc" -ne 0 ]; then
+    echo "fuzz_$target: failed (exit $rc; crash, sanitizer report, leak, timeout or out-of-memory): $artifacts: $(ls "$artifacts")" >&2
+    fuzz_failed="$fuzz_failed $target"
   else
-    echo "fuzz: failed (exit $fuzz_rc): $(ls "$artifacts")" >&2
-    exit 1
+    echo "fuzz_$target: nothing found in ${FUZZ_SECONDS} s"
+    rm -rf "$artifacts"
   fi
-fi
-echo "fuzz: no crash in ${FUZZ_SECONDS} s"
-rm -rf "$artifacts"
+done
+[ -z "$fuzz_failed" ] || { echo "fuzz: failed:$fuzz_failed" >&2; exit 1; }

@@ -158,47 +158,20 @@ void setAt(YAML::Node& root, const Override& o, const YAML::Node& value, const L
   cur = value;
 }
 
-/// A copy of `n` without source marks: an override's value has no line in the file, so a message
-/// about it falls back to the line of the nearest key the file has.
-YAML::Node unmarked(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Scalar:
-      return YAML::Node(n.Scalar());
-    case YAML::NodeType::Sequence: {
-      YAML::Node out(YAML::NodeType::Sequence);
-      for (std::size_t i = 0; i < n.size(); ++i) out.push_back(unmarked(n[i]));
-      return out;
-    }
-    case YAML::NodeType::Map: {
-      YAML::Node out(YAML::NodeType::Map);
-      for (auto it = n.begin(); it != n.end(); ++it)
-        out[unmarked(it->first)] = unmarked(it->second);
-      return out;
-    }
-    default:
-      return YAML::Node(YAML::NodeType::Null);
-  }
-}
-
-/// An override's VALUE as YAML (empty: null), at most a few levels deep.
+/// An override's VALUE as YAML (empty: null), at most a few levels deep, through the one YAML
+/// reader: without line marks (a value on the command line has no line in the file, so a message
+/// about it falls back to the line of the nearest key the file has) and without anchors or
+/// aliases (nine nested levels of ten aliases in 403 bytes would expand to 1e9 nodes).
 std::optional<YAML::Node> loadValue(const std::string& text, std::string& why) {
-  if (text.find('\0') != std::string::npos || cfg::nestingDepth(text) > 8) {
-    why = "found " + cfg::shorten(text) + "; allowed a YAML value nested at most 8 deep";
-    return std::nullopt;
-  }
-  try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      why = "found several YAML documents; allowed one value";
-      return std::nullopt;
-    }
-    return docs.empty() ? YAML::Node(YAML::NodeType::Null) : unmarked(docs[0]);
-  } catch (const YAML::Exception& e) {
-    why = "found malformed YAML (" + e.msg +
-          "); allowed a YAML value (a number, a name, [a, b], "
-          "{k: v})";
-    return std::nullopt;
-  }
+  YamlLimits lim;
+  lim.max_nesting = 8;
+  lim.aliases = false;
+  lim.marks = false;
+  lim.allowed = "a YAML value (a number, a name, [a, b], {k: v})";
+  ConfigError e;
+  std::optional<YAML::Node> v = loadYamlText(text, "--set", lim, e);
+  if (!v) why = e.message;
+  return v;
 }
 
 }  // namespace

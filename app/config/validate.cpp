@@ -123,42 +123,7 @@ std::optional<std::string> readConfigFile(const std::string& path, std::size_t m
   return text;
 }
 
-std::optional<YAML::Node> loadYamlText(const std::string& text, const std::string& file,
-                                       int max_nesting, ConfigError& err) {
-  err = ConfigError{};
-  err.file = file;
-  if (text.find('\0') != std::string::npos) {
-    err.message = "found a NUL byte; allowed a YAML text file";
-    return std::nullopt;
-  }
-  const int depth = cfg::nestingDepth(text);
-  if (depth > max_nesting) {
-    err.message = "found collections nested " + std::to_string(depth) + " deep; allowed at most " +
-                  std::to_string(max_nesting);
-    return std::nullopt;
-  }
-  try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      err.line = cfg::lineOf(docs[1], 0);
-      err.message = "found " + std::to_string(docs.size()) +
-                    " YAML documents (separated by '---'); allowed one";
-      return std::nullopt;
-    }
-    return docs.empty() ? YAML::Node(YAML::NodeType::Null) : docs[0];
-  } catch (const YAML::Exception& e) {
-    err.line = e.mark.is_null() ? 0 : e.mark.line + 1;
-    err.message = "found malformed YAML (" + e.msg + "); allowed a YAML map";
-    return std::nullopt;
-  }
-}
-
 namespace cfg {
-
-int lineOf(const YAML::Node& n, int fallback) {
-  const YAML::Mark m = n.Mark();
-  return m.line >= 0 && !m.is_null() ? m.line + 1 : fallback;
-}
 
 std::string shorten(std::string s) {
   for (char& c : s)

@@ -2,7 +2,7 @@
 // gamepad mapping and the virtual-gamepad script. One error type, one way to say "found X; allowed
 // Y" with the file, the dotted key and the line, one set of checks for numbers, ranges, lists and
 // maps (unknown and repeated keys are errors), and one way to read a file (regular files only,
-// size-limited, never a FIFO or a device) and YAML text (one document, bounded nesting).
+// size-limited, never a FIFO or a device); YAML text comes through app/config/yaml_load.hpp.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 
+#include "app/config/yaml_load.hpp"
 #include "control/model/types.hpp"
 
 namespace forcelab::app {
@@ -39,11 +40,6 @@ std::string oneLine(const std::string& s);
 /// file's role in messages ("scenario", "gamepad mapping"). On failure: nullopt and `err`.
 std::optional<std::string> readConfigFile(const std::string& path, std::size_t max_bytes,
                                           std::string_view what, ConfigError& err);
-
-/// Parses YAML text for `file`: no NUL byte, at most `max_nesting` levels of collections (checked
-/// before yaml-cpp recurses), exactly one document. On failure: nullopt and `err`.
-std::optional<YAML::Node> loadYamlText(const std::string& text, const std::string& file,
-                                       int max_nesting, ConfigError& err);
 
 namespace cfg {
 
@@ -125,7 +121,6 @@ constexpr Range positive(double hi, std::string_view unit = {}) {
   return {0, hi, true, false, unit};
 }
 
-int lineOf(const YAML::Node& n, int fallback);
 /// `s` on one line and at most 40 characters, for quoting input.
 std::string shorten(std::string s);
 /// What a node is, for "found X".

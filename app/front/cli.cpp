@@ -267,6 +267,7 @@ int runCli(int argc, char** argv) {
   ScenarioError err;
   auto sc = parseScenario(o.scenario, FORCELAB_ASSET_DIR, err, o.parse);
   if (!sc) {
+    if (stop_signals::requested()) return interruptedAtStart();  // the parse was cut short
     sayError(err.str());
     return 2;
   }

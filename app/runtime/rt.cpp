@@ -17,6 +17,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "app/config/yaml_load.hpp"
+
 #if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
 #define FORCELAB_RT_SANITIZED 1
 #elif defined(__has_feature)
@@ -348,6 +350,7 @@ void install() {
   sa.sa_flags = 0;  // no SA_RESTART: blocking calls in the main loop return EINTR and re-check
   sigaction(SIGINT, &sa, &g_old_int);
   sigaction(SIGTERM, &sa, &g_old_term);
+  setYamlStopCheck(&requested);  // a parse of a long or hostile file ends at once too
   g_installed = true;
 }
 
@@ -355,6 +358,7 @@ void restore() {
   if (!g_installed) return;
   sigaction(SIGINT, &g_old_int, nullptr);
   sigaction(SIGTERM, &g_old_term, nullptr);
+  setYamlStopCheck(nullptr);
   g_installed = false;
 }
 
