@@ -56,7 +56,9 @@ void LiveSession::join() {
 }
 
 bool LiveSession::requestSwitch(const control::StrategyInfo& info, const control::ParamValues& p) {
-  std::unique_ptr<control::Strategy> s = sim_->makeStrategy(info, p);
+  std::string err;
+  std::unique_ptr<control::Strategy> s = sim_->makeStrategy(info, p, err);
+  if (!s) return false;  // values the law refuses (validateParams): nothing to send
   act::Switch sw;
   sw.strategy = s.get();
   sw.type = control::strategyIndex(info.type);
@@ -67,6 +69,10 @@ bool LiveSession::requestSwitch(const control::StrategyInfo& info, const control
 }
 
 bool LiveSession::requestGains(const LiveFrame& frame, const control::ParamValues& p) {
+  const auto& all = control::strategies();
+  if (frame.strategy < 0 || frame.strategy >= static_cast<int>(all.size()) ||
+      !control::paramsValid(all[static_cast<std::size_t>(frame.strategy)], p, sim_->joints()))
+    return false;  // validated where it is made; the stack refuses it again in the cycle
   act::Gains g;
   g.type = frame.strategy;
   g.instance = frame.instance;

@@ -111,9 +111,11 @@ class LiveSession {
   bool running() const { return thread_ && thread_->running(); }
 
   // ---- UI side ----
-  /// Builds and configures the strategy here, then hands it over. False if the queue is full.
+  /// Builds and configures the strategy here, then hands it over. False if the queue is full or
+  /// `p` is not valid for `info` (control::validateParams).
   bool requestSwitch(const control::StrategyInfo& info, const control::ParamValues& p);
-  /// New gains for the strategy the frame shows (its type and instance travel with them).
+  /// New gains for the strategy the frame shows (its type and instance travel with them). False
+  /// if the queue is full or `p` is not valid for that strategy (control::paramsValid).
   bool requestGains(const LiveFrame& frame, const control::ParamValues& p);
   bool post(const Request& r) { return requests_.try_push(r); }
   /// The newest frame (true when it is new since the last call).

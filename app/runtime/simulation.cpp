@@ -134,8 +134,9 @@ control::ParamValues Simulation::paramsFor(
 }
 
 std::unique_ptr<control::Strategy> Simulation::makeStrategy(const control::StrategyInfo& info,
-                                                            const control::ParamValues& p) const {
-  return control::makeStrategy(info, p, model_);
+                                                            const control::ParamValues& p,
+                                                            std::string& err) const {
+  return control::makeStrategy(info, p, model_, err);
 }
 
 const std::string& Simulation::activeController() const {
@@ -221,13 +222,13 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   cfg.control_rate = sc.rates.control;
   cfg.interpolator_rate = sc.rates.interpolator;
   cfg.joystick_rate = sc.rates.joystick;
-  cfg.velocity_window = sc.filters.velocity_window;
-  cfg.force_cutoff = sc.filters.force_cutoff;
-  cfg.force_axes = sc.hybrid.force_axes;
-  cfg.to_force = sc.hybrid.to_force;
-  cfg.from_force = sc.hybrid.from_force;
-  cfg.bidirectional = sc.hybrid.bidirectional;
-  cfg.release_ticks = sc.hybrid.release_ticks;
+  cfg.filters.velocity_window = sc.filters.velocity_window;
+  cfg.filters.force_cutoff = sc.filters.force_cutoff;
+  cfg.hybrid.force_axes = sc.hybrid.force_axes;
+  cfg.hybrid.to_force = sc.hybrid.to_force;
+  cfg.hybrid.from_force = sc.hybrid.from_force;
+  cfg.hybrid.bidirectional = sc.hybrid.bidirectional;
+  cfg.hybrid.release_ticks = sc.hybrid.release_ticks;
   cfg.drop = sc.sensor.drop;
   cfg.teleop = {sc.teleop.max_speed, sc.teleop.max_turn, sc.teleop.max_force, sc.teleop.max_torque};
   cfg.safety.torque_limit = wc.actuator.torque_limit;
@@ -242,7 +243,7 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
                            sc.hybrid.force_axes);
   if (cfg.axes != control::kAllAxes) sim->notices_.push_back(axesNotice(nj, cfg.axes));
   if (std::string e = sim->stack_.configure(&sim->model_, cfg); !e.empty()) {
-    return invalid("rates", 0, e);
+    return invalid("", 0, "the controller cannot be configured: " + e);
   }
 
   for (const auto& s : control::strategies()) sim->log_.controller_names.emplace_back(s.type);
@@ -254,9 +255,12 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
                      "not a gain of " + std::string(info->type) + "; allowed: " + gainList(*info));
   }
   const control::ParamValues p = sim->paramsFor(*info, sc.controller.gains);
+  std::string why;
+  std::unique_ptr<control::Strategy> first = sim->makeStrategy(*info, p, why);
+  if (!first) return invalid("controller.gains", sc.controller.line, why);
   sim->type_ = control::strategyIndex(info->type);
   sim->used_[static_cast<std::size_t>(sim->type_)] = true;
-  sim->stack_.swapStrategy(sim->makeStrategy(*info, p), info, p);
+  sim->stack_.swapStrategy(std::move(first), info, p);
 
   // Events: every strategy they switch to is built and configured now, outside the cycle.
   const control::StrategyInfo* cur = info;
@@ -270,8 +274,10 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
       const control::StrategyInfo* ni = control::findStrategy(ev.controller->type);
       if (ni == nullptr) return invalid(key + ".controller.type", ev.line, "unknown strategy");
       const control::ParamValues np = sim->paramsFor(*ni, ev.controller->gains);
+      std::unique_ptr<control::Strategy> made = sim->makeStrategy(*ni, np, why);
+      if (!made) return invalid(key + ".controller.gains", ev.line, why);
       act::Switch sw;
-      sw.strategy = sim->makeStrategy(*ni, np).release();
+      sw.strategy = made.release();
       sw.type = control::strategyIndex(ni->type);
       sw.params = np;
       pe.actions.emplace_back(sw);
@@ -481,7 +487,10 @@ bool Simulation::apply(act::Action& a) noexcept {
               break;
             }
           }
-          stack_.setParams(x.params);
+          if (!stack_.setParams(x.params)) {  // not valid for the law (refused by the stack)
+            ok = false;
+            return;
+          }
           ev = LogEvent::kGains;
         } else if constexpr (std::is_same_v<T, act::Bidirectional>) {
           stack_.setBidirectional(x.on);

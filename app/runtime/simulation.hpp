@@ -121,7 +121,8 @@ class Simulation {
 
   // ---- actions (control thread, between cycles) ----
   /// Applies an action now. False when it was rejected (act::Gains for a strategy no longer
-  /// running). A Switch takes the strategy; the old one waits in retired() until taken.
+  /// running, or with values the running law refuses: control::paramsValid). A Switch takes the
+  /// strategy; the old one waits in retired() until taken.
   bool apply(act::Action& a) noexcept;
   /// The running strategy: its registry index and the count of switches so far (the identity a
   /// gain request must name).
@@ -135,8 +136,11 @@ class Simulation {
   /// scenario key's value), overlaid with `gains`. Gains must belong to `info`.
   control::ParamValues paramsFor(const control::StrategyInfo& info,
                                  const std::map<std::string, control::GainValue>& gains) const;
+  /// Builds `info` with `p` on this arm (control::makeStrategy: nullptr with `err` when `p` is
+  /// not valid for it).
   std::unique_ptr<control::Strategy> makeStrategy(const control::StrategyInfo& info,
-                                                  const control::ParamValues& p) const;
+                                                  const control::ParamValues& p,
+                                                  std::string& err) const;
 
   void recordCycleTime(double us) noexcept;
 
@@ -218,8 +222,8 @@ class Simulation {
   control::HybridMask prev_mode_;
   int type_ = 0;
   std::uint32_t instance_ = 0;
-  std::array<bool, 32> used_{};               // registry indices that have run
-  LogEvent pending_event_ = LogEvent::kNone;  // for the next log row
+  std::array<bool, control::kMaxStrategies> used_{};  // registry indices that have run
+  LogEvent pending_event_ = LogEvent::kNone;          // for the next log row
   std::uint8_t pending_arg_ = 0;
 };
 

@@ -8,12 +8,19 @@
 
 namespace forcelab::control {
 
+/// The sensing filters' configuration (a scenario's `filters` keys), with its defaults.
+struct FilterSettings {
+  std::array<int, kMaxJoints> velocity_window = {5, 5, 5, 3, 3, 3, 3};  // n of eq. 27, per joint
+  double force_cutoff = 10;  // a of eq. 5/6, rad/s: Filter_Forc's pole (unless the law has one)
+};
+
 /// Joint velocity by n-cycle position differencing (paper eq. 27): v = (p(t) - p(t - nT)) / (nT),
 /// with n chosen per joint. The signal lags the true velocity by about n T / 2.
 class VelocityAverager {
  public:
   static constexpr int kMaxWindow = 100;
-  /// `n` per joint (its size is the joint count), clamped to [1, kMaxWindow]; `dt` the period.
+  /// `n` per joint (the first `joints` are used: ControlStack::configure checks them against
+  /// [1, kMaxWindow]; they are clamped into it all the same); `dt` the period.
   void configure(const std::array<int, kMaxJoints>& n, int joints, double dt) {
     nj_ = joints;
     for (int j = 0; j < kMaxJoints; ++j)
@@ -48,7 +55,7 @@ class VelocityAverager {
 
  private:
   std::array<VecJ, kMaxWindow + 1> hist_{};
-  std::array<int, kMaxJoints> n_{5, 5, 5, 3, 3, 3, 3};
+  std::array<int, kMaxJoints> n_ = FilterSettings{}.velocity_window;
   int nj_ = 0;
   double dt_ = 1.0 / 300;
   int count_ = 0, head_ = 0;

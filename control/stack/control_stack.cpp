@@ -26,19 +26,29 @@ std::string ControlStack::configure(const ArmModel* model, const StackConfig& cf
     return "control rate must be > 0";
   if (!(cfg.interpolator_rate > 0) || cfg.interpolator_rate > cfg.control_rate)
     return "interpolator rate must be in (0, control rate]";
+  const int n = model->nj;
+  for (int j = 0; j < n; ++j) {
+    const int w = cfg.filters.velocity_window[static_cast<std::size_t>(j)];
+    if (w < 1 || w > VelocityAverager::kMaxWindow)
+      return "velocity window of joint " + std::to_string(j + 1) + ": found " + std::to_string(w) +
+             "; allowed 1 to " + std::to_string(VelocityAverager::kMaxWindow) + " cycles";
+  }
+  if (!(cfg.filters.force_cutoff > 0) || !std::isfinite(cfg.filters.force_cutoff))
+    return "force filter cutoff must be finite and > 0";
+  if (cfg.drop < 0 || cfg.drop == 1)
+    return "sensor drop: found " + std::to_string(cfg.drop) +
+           "; allowed 0 (keep every set) or 2 and more";
   if (std::string e = interp_.configure(cfg.joystick_rate, cfg.interpolator_rate); !e.empty())
     return e;
+  if (std::string e = hybrid_.configure(cfg.hybrid); !e.empty()) return e;
+  dt_ = 1.0 / cfg.control_rate;
+  if (std::string e = safety_.configure(model, cfg.safety, dt_); !e.empty()) return e;
   model_ = model;
   cfg_ = cfg;
-  const int n = model->nj;
-  dt_ = 1.0 / cfg.control_rate;
   interp_period_ = 1.0 / cfg.interpolator_rate;
-  vel_.configure(cfg.velocity_window, n, dt_);
-  lp_.configure(cfg.force_cutoff, dt_);
+  vel_.configure(cfg.filters.velocity_window, n, dt_);
+  lp_.configure(cfg.filters.force_cutoff, dt_);
   deriv_.configure(dt_);
-  hybrid_.configure(cfg.force_axes, cfg.to_force, cfg.from_force, cfg.bidirectional,
-                    cfg.release_ticks);
-  safety_.configure(model, cfg.safety, dt_);
   port_.configure(cfg.drop);
   data_ = makeData(*model);
   state_ = CycleState{};
@@ -148,7 +158,7 @@ void ControlStack::start(double t, const VecJ& q, const StrainGaugeSet* gauges) 
 
 void ControlStack::followFilterPole() noexcept {
   const double a = strategy_ ? strategy_->forceFilterPole() : 0.0;
-  lp_.setPole(a > 0 ? a : cfg_.force_cutoff);
+  lp_.setPole(a > 0 ? a : cfg_.filters.force_cutoff);
 }
 
 std::unique_ptr<Strategy> ControlStack::swapStrategy(std::unique_ptr<Strategy> s,
@@ -163,10 +173,12 @@ std::unique_ptr<Strategy> ControlStack::swapStrategy(std::unique_ptr<Strategy> s
   return old;
 }
 
-void ControlStack::setParams(const ParamValues& p) noexcept {
+bool ControlStack::setParams(const ParamValues& p) noexcept {
+  if (info_ == nullptr || !paramsValid(*info_, p, model_->nj)) return false;
   params_ = p;
   if (strategy_) strategy_->setParams(p);
   followFilterPole();
+  return true;
 }
 
 void ControlStack::clearStop() noexcept {

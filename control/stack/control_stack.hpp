@@ -21,18 +21,19 @@
 
 namespace forcelab::control {
 
+/// What a full deflection commands (a scenario's `teleop` keys): tool speed and turn rate on
+/// position-controlled axes, force and torque on force-controlled ones.
 struct TeleopScale {
-  double max_speed = 0.2, max_turn = 0.5, max_force = 20, max_torque = 2;
+  double max_speed = 0.2;  // m/s
+  double max_turn = 0.5;   // rad/s
+  double max_force = 20;   // N
+  double max_torque = 2;   // N m
 };
 
 struct StackConfig {
   double control_rate = 300, interpolator_rate = 150, joystick_rate = 30;  // Hz
-  std::array<int, kMaxJoints> velocity_window = {5, 5, 5, 3, 3, 3, 3};
-  double force_cutoff = 10;  // rad/s
-  std::array<bool, kAxes> force_axes = {false, false, true, false, false, false};
-  double to_force = 2.0, from_force = 1.0;
-  bool bidirectional = true;
-  int release_ticks = HybridSwitch::kDefaultReleaseTicks;  // 150 Hz ticks below from_force
+  FilterSettings filters;
+  HybridSettings hybrid;
   int drop = 4;  // ignore one of every `drop` strain-gauge sets (0: none)
   TeleopScale teleop;
   SafetyLimits safety;
@@ -82,7 +83,11 @@ class ControlStack {
   /// destroyed outside it. The new strategy is reset from the present state (bumpless).
   std::unique_ptr<Strategy> swapStrategy(std::unique_ptr<Strategy> s, const StrategyInfo* info,
                                          const ParamValues& p) noexcept;
-  void setParams(const ParamValues& p) noexcept;
+  /// A live gain change: applied when `p` is valid for the running strategy on this arm
+  /// (control::paramsValid: sizes, finiteness, ranges; no allocation), else refused with nothing
+  /// changed. Returns whether it was applied. Requests are validated where they are made; this
+  /// is the last guard before the law.
+  bool setParams(const ParamValues& p) noexcept;
   void setBidirectional(bool b) noexcept { hybrid_.setBidirectional(b); }
   /// New switching thresholds (N); ignored unless to_force > from_force >= 0.
   void setThresholds(double to_force, double from_force) noexcept {

@@ -17,22 +17,39 @@
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <string>
 
 #include "control/model/paper_signals.hpp"
 
 namespace forcelab::control {
 
+/// The switch's configuration (a scenario's `hybrid` keys), with its defaults.
+struct HybridSettings {
+  std::array<bool, kAxes> force_axes = {false, false, true, false, false, false};
+  double to_force = 2.0, from_force = 1.0;  // N
+  bool bidirectional = true;
+  int release_ticks = 3;  // ticks below from_force before a release (1: the paper's rule)
+};
+
 class HybridSwitch {
  public:
-  static constexpr int kDefaultReleaseTicks = 3;
-  void configure(const std::array<bool, kAxes>& force_axes, double to_force, double from_force,
-                 bool bidirectional, int release_ticks = kDefaultReleaseTicks) {
-    allowed_ = force_axes;
-    to_ = to_force;
-    from_ = from_force;
-    bidir_ = bidirectional;
-    release_ticks_ = release_ticks < 1 ? 1 : release_ticks;
+  /// Validates (to_force > from_force >= 0, both finite; release_ticks >= 1) and takes `s`.
+  /// Returns the problem ("" when valid); an invalid configuration changes nothing.
+  std::string configure(const HybridSettings& s) {
+    if (!(std::isfinite(s.to_force) && s.from_force >= 0 && s.to_force > s.from_force))
+      return "hybrid thresholds: found to_force " + std::to_string(s.to_force) + " N, from_force " +
+             std::to_string(s.from_force) + " N; allowed to_force > from_force >= 0";
+    if (s.release_ticks < 1)
+      return "hybrid release_ticks: found " + std::to_string(s.release_ticks) +
+             "; allowed 1 or more";
+    allowed_ = s.force_axes;
+    to_ = s.to_force;
+    from_ = s.from_force;
+    bidir_ = s.bidirectional;
+    release_ticks_ = s.release_ticks;
     below_.fill(0);
+    return {};
   }
   void setBidirectional(bool b) { bidir_ = b; }
   void setThresholds(double to_force, double from_force) {
@@ -79,11 +96,11 @@ class HybridSwitch {
   int releaseTicks() const { return release_ticks_; }
 
  private:
-  std::array<bool, kAxes> allowed_{false, false, true, false, false, false};
+  std::array<bool, kAxes> allowed_ = HybridSettings{}.force_axes;
   HybridMask mode_;
-  double to_ = 2.0, from_ = 1.0;
-  bool bidir_ = true;
-  int release_ticks_ = kDefaultReleaseTicks;
+  double to_ = HybridSettings{}.to_force, from_ = HybridSettings{}.from_force;
+  bool bidir_ = HybridSettings{}.bidirectional;
+  int release_ticks_ = HybridSettings{}.release_ticks;
   std::array<int, kAxes> below_{};  // consecutive ticks below from_force, per axis
 };
 

@@ -33,6 +33,56 @@ std::string_view safetyReasonName(SafetyReason r) {
   return "unknown";
 }
 
+namespace {
+
+/// "" when every value of `v` is finite and above `lo` (or at it, with `at_lo`).
+std::string perJoint(const char* what, const VecJ& v, int n, double lo, bool at_lo) {
+  if (v.size() != n)
+    return std::string(what) + ": found " + std::to_string(v.size()) + " values; allowed " +
+           std::to_string(n) + " (one per joint)";
+  for (int j = 0; j < n; ++j)
+    if (!std::isfinite(v[j]) || (at_lo ? v[j] < lo : v[j] <= lo))
+      return std::string(what) + " of joint " + std::to_string(j + 1) + ": found " +
+             std::to_string(v[j]) + "; allowed a finite number " + (at_lo ? ">= " : "> ") +
+             std::to_string(lo);
+  return {};
+}
+
+std::string positive(const char* what, double v, bool zero_ok = false) {
+  if (std::isfinite(v) && (zero_ok ? v >= 0 : v > 0)) return {};
+  return std::string(what) + ": found " + std::to_string(v) + "; allowed a finite number " +
+         (zero_ok ? ">= 0" : "> 0");
+}
+
+}  // namespace
+
+std::string SafetyFilter::configure(const ArmModel* model, const SafetyLimits& lim, double dt) {
+  if (model == nullptr || model->nj < 1) return "safety filter: no arm model";
+  const int n = model->nj;
+  SafetyLimits l = lim;
+  if (l.joint_speed.size() == 0) l.joint_speed = model->velocity_limit;
+  for (const std::string& e :
+       {perJoint("safety torque limit", l.torque_limit, n, 0, false),
+        perJoint("safety joint speed limit", l.joint_speed, n, 0, true),
+        positive("safety max_force", l.max_force), positive("safety max_speed", l.max_speed),
+        positive("safety max_turn", l.max_turn, true),
+        positive("safety torque_rate", l.torque_rate), positive("sensor rate", l.sensor_rate),
+        positive("sensor timeout periods", l.sensor_timeout_periods),
+        positive("hold omega", l.hold_omega), positive("control period", dt)})
+    if (!e.empty()) return e;
+  if (l.resolver_timeout_cycles < 1)
+    return "resolver timeout: found " + std::to_string(l.resolver_timeout_cycles) +
+           " cycles; allowed 1 or more";
+  model_ = model;
+  lim_ = l;
+  dt_ = dt;
+  last_.setZero(n);
+  q_hold_.setZero(n);
+  primed_ = false;
+  setHoldInertia(VecJ::Ones(n));
+  return {};
+}
+
 void SafetyFilter::trip(SafetyReason r, const VecJ& q) noexcept {
   if (reason_ != SafetyReason::kNone) return;
   reason_ = r;

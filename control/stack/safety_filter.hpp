@@ -22,6 +22,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 #include "control/model/arm_model.hpp"
@@ -80,19 +81,12 @@ struct SafetyInput {
 
 class SafetyFilter {
  public:
-  void configure(const ArmModel* model, const SafetyLimits& lim, double dt) {
-    model_ = model;
-    lim_ = lim;
-    dt_ = dt;
-    const int n = model != nullptr ? model->nj : 0;
-    if (lim_.torque_limit.size() != n) lim_.torque_limit = VecJ::Constant(n, 100);
-    if (lim_.joint_speed.size() != n)
-      lim_.joint_speed = model != nullptr ? model->velocity_limit : VecJ::Zero(n);
-    last_.setZero(n);
-    q_hold_.setZero(n);
-    primed_ = false;
-    setHoldInertia(VecJ::Ones(n));
-  }
+  /// Validates and takes the limits: `lim.torque_limit` one finite value > 0 per joint of
+  /// `model`; `lim.joint_speed` empty (then the model's URDF velocity limits) or one finite value
+  /// >= 0 per joint; max_force, max_speed, torque_rate, sensor_rate, sensor_timeout_periods and
+  /// hold_omega finite and > 0; max_turn finite and >= 0; resolver_timeout_cycles >= 1; `dt` > 0.
+  /// Returns the problem in one line ("" when valid); an invalid configuration changes nothing.
+  std::string configure(const ArmModel* model, const SafetyLimits& lim, double dt);
   /// Sizes the hold on the joints' inertias (I_j at the start pose; ControlStack::start).
   void setHoldInertia(const VecJ& joint_inertia) noexcept {
     hold_kp_ = joint_inertia * (lim_.hold_omega * lim_.hold_omega);

@@ -49,22 +49,27 @@ StrategyInfo entry() {
   return i;
 }
 
+template <class... S>
+std::vector<StrategyInfo> entries() {
+  static_assert(sizeof...(S) <= static_cast<std::size_t>(kMaxStrategies),
+                "more strategies than kMaxStrategies: raise it (and check its static_asserts)");
+  return {entry<S>()...};
+}
+
 std::vector<StrategyInfo> build() {
-  return {
-      entry<Proportional>(),          // eq. 1
-      entry<Integral>(),              // eq. 2
-      entry<Pi>(),                    // eq. 3
-      entry<Pd>(),                    // eq. 4
-      entry<PdFiltered>(),            // eq. 5
-      entry<Lowpass2>(),              // eq. 6
-      entry<ImpedanceFull>(),         // eq. 20/21
-      entry<ImpedanceSteadyState>(),  // eq. 22
-      entry<JointPid>(),              // eq. 23
-      entry<JointComputedTorque>(),   // eq. 24
-      entry<CartesianPd>(),           // eq. 25
-      entry<ResolvedAccel>(),         // eq. 26
-      entry<Impact>(),                // sec. 6.5
-  };
+  return entries<Proportional,          // eq. 1
+                 Integral,              // eq. 2
+                 Pi,                    // eq. 3
+                 Pd,                    // eq. 4
+                 PdFiltered,            // eq. 5
+                 Lowpass2,              // eq. 6
+                 ImpedanceFull,         // eq. 20/21
+                 ImpedanceSteadyState,  // eq. 22
+                 JointPid,              // eq. 23
+                 JointComputedTorque,   // eq. 24
+                 CartesianPd,           // eq. 25
+                 ResolvedAccel,         // eq. 26
+                 Impact>();             // sec. 6.5
 }
 
 }  // namespace
@@ -147,8 +152,33 @@ bool validateParam(const ParamSpec& spec, const GainValue& value, int joints, st
   return true;
 }
 
+std::string validateParams(const StrategyInfo& info, const ParamValues& p, int joints) {
+  if (p.n != static_cast<int>(info.params.size()))
+    return std::string(info.type) + ": found " + std::to_string(p.n) + " gains; allowed " +
+           std::to_string(info.params.size());
+  std::string msg;
+  for (std::size_t i = 0; i < info.params.size(); ++i)
+    if (!validateParam(info.params[i], p.v[i], joints, msg))
+      return std::string(info.type) + " gain " + std::string(info.params[i].name) + ": " + msg;
+  return {};
+}
+
+bool paramsValid(const StrategyInfo& info, const ParamValues& p, int joints) noexcept {
+  if (p.n != static_cast<int>(info.params.size())) return false;
+  for (std::size_t i = 0; i < info.params.size(); ++i) {
+    const ParamSpec& spec = info.params[i];
+    const GainValue& v = p.v[i];
+    if (v.size() != spec.size(joints)) return false;
+    for (int k = 0; k < v.size(); ++k)
+      if (!std::isfinite(v[k]) || v[k] < spec.min || v[k] > spec.max) return false;
+  }
+  return true;
+}
+
 std::unique_ptr<Strategy> makeStrategy(const StrategyInfo& info, const ParamValues& p,
-                                       const ArmModel& model) {
+                                       const ArmModel& model, std::string& err) {
+  err = validateParams(info, p, model.nj);
+  if (!err.empty()) return nullptr;
   std::unique_ptr<Strategy> s = info.make();
   s->configure(p, model);
   return s;

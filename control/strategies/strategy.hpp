@@ -122,6 +122,12 @@ struct StrategyInfo {
   std::unique_ptr<Strategy> (*make)() = nullptr;
 };
 
+/// The most strategies the registry may hold: the run's fixed tables (which laws have run, the
+/// log's controller column, a byte) are sized by it; registry.cpp checks the count at compile time.
+inline constexpr int kMaxStrategies = 32;
+static_assert(kMaxStrategies <= 256, "a strategy's index is stored in one byte");
+static_assert(kMaxParams <= 256, "a gain's index is stored in one byte");
+
 /// Every strategy, in the order of the paper.
 const std::vector<StrategyInfo>& strategies();
 /// nullptr when unknown.
@@ -133,8 +139,15 @@ int paramIndex(const StrategyInfo& info, std::string_view name);
 /// Defaults of every parameter on an arm of `joints` joints (`joint_inertia`: see defaultValue).
 ParamValues defaultParams(const StrategyInfo& info, int joints,
                           const VecJ* joint_inertia = nullptr);
-/// Builds and configures a strategy (allocates: call outside the control cycle).
+/// Checks `p` against `info` on an arm of `joints` joints: one value set per parameter, each of
+/// its size and within its range. Returns the first problem, "NAME: found X; allowed Y" ("" when
+/// valid). Allocates: for configure time.
+std::string validateParams(const StrategyInfo& info, const ParamValues& p, int joints);
+/// The same check, without the message: real-time safe (a live gain change in the cycle).
+bool paramsValid(const StrategyInfo& info, const ParamValues& p, int joints) noexcept;
+/// Builds and configures a strategy after validateParams (allocates: call outside the control
+/// cycle). nullptr with `err` when `p` is not valid for `info` on `model`.
 std::unique_ptr<Strategy> makeStrategy(const StrategyInfo& info, const ParamValues& p,
-                                       const ArmModel& model);
+                                       const ArmModel& model, std::string& err);
 
 }  // namespace forcelab::control

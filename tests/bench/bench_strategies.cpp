@@ -71,7 +71,12 @@ void BM_to320s(benchmark::State& state) {
   auto sim = makeSim(pressScenario("integral"));
   while (sim->time() < 1.0) sim->cycle();
   control::SafetyFilter f;
-  f.configure(&sim->model(), control::SafetyLimits{}, 1.0 / 300);
+  control::SafetyLimits lim;
+  lim.torque_limit = sim->model().torque_limit;
+  if (const std::string e = f.configure(&sim->model(), lim, 1.0 / 300); !e.empty()) {
+    state.SkipWithError(e.c_str());
+    return;
+  }
   const auto& s = sim->stack().state();
   const control::VecJ tau0 = sim->stack().result().tau;
   const control::VecJ g = sim->stack().data().g;

@@ -126,7 +126,10 @@ struct StrategyBench {
     if (info == nullptr) return nullptr;
     control::ParamValues p = defaults(*info);
     edit(*info, p);
-    return control::makeStrategy(*info, p, model);
+    std::string err;
+    auto law = control::makeStrategy(*info, p, model, err);
+    EXPECT_TRUE(law) << err;
+    return law;
   }
   std::unique_ptr<control::Strategy> make(std::string_view type) {
     return make(type, [](const control::StrategyInfo&, control::ParamValues&) {});

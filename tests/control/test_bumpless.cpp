@@ -129,7 +129,9 @@ TEST(Bumpless, GainChangesKeepTheIntegralsContribution) {
     const control::StrategyInfo& info = *control::findStrategy(type);
     control::ParamValues p = control::defaultParams(info, 6);
     halfFeedforward(info, p);
-    auto st = control::makeStrategy(info, p, b.model);
+    std::string err;
+    auto st = control::makeStrategy(info, p, b.model, err);
+    ASSERT_TRUE(st) << err;
     st->reset(b.s, b.d);
     VecJ tau = b.s.tau_last;
     for (int k = 0; k < 120; ++k) {  // 0.4 s: impact is past t_impact + t_transition (0.3 s)
@@ -171,7 +173,9 @@ TEST(Bumpless, AGainSetToZeroAndBackDoesNotBringAStaleIntegralBack) {
   StrategyBench b = erring();
   const control::StrategyInfo& info = *control::findStrategy("integral");
   control::ParamValues p = control::defaultParams(info, 6);
-  auto st = control::makeStrategy(info, p, b.model);
+  std::string err;
+  auto st = control::makeStrategy(info, p, b.model, err);
+  ASSERT_TRUE(st) << err;
   st->reset(b.s, b.d);
   VecJ tau = b.s.tau_last;
   for (int k = 0; k < 60; ++k) st->update(b.s, b.d, tau);

@@ -246,7 +246,7 @@ Vec6 fz(double f) {
 
 TEST(HybridSwitch, EntersAboveToForceOnOneTick) {
   control::HybridSwitch h;
-  h.configure({false, false, true, false, false, false}, 2.0, 1.0, true);
+  ASSERT_EQ(h.configure({{false, false, true, false, false, false}, 2.0, 1.0, true}), "");
   EXPECT_EQ(h.update(fz(1.99)), 0u);
   EXPECT_EQ(h.update(fz(2.0)), 0u);  // strictly above
   EXPECT_FALSE(h.mode().force(2));
@@ -257,7 +257,7 @@ TEST(HybridSwitch, EntersAboveToForceOnOneTick) {
 
 TEST(HybridSwitch, ReleasesOnlyAfterConsecutiveTicksBelowFromForce) {
   control::HybridSwitch h;
-  h.configure({false, false, true, false, false, false}, 2.0, 1.0, true, 3);
+  ASSERT_EQ(h.configure({{false, false, true, false, false, false}, 2.0, 1.0, true, 3}), "");
   h.update(fz(3));
   // Two ticks below, one back above: the count starts again.
   h.update(fz(0.9));
@@ -272,7 +272,7 @@ TEST(HybridSwitch, ReleasesOnlyAfterConsecutiveTicksBelowFromForce) {
   for (int k = 0; k < 10; ++k) h.update(fz(1.5));
   EXPECT_FALSE(h.mode().force(2));
   // release_ticks 1: the paper's single-sample rule.
-  h.configure({false, false, true, false, false, false}, 2.0, 1.0, true, 1);
+  ASSERT_EQ(h.configure({{false, false, true, false, false, false}, 2.0, 1.0, true, 1}), "");
   h.update(fz(3));
   h.update(fz(0.99));
   EXPECT_FALSE(h.mode().force(2));
@@ -280,7 +280,7 @@ TEST(HybridSwitch, ReleasesOnlyAfterConsecutiveTicksBelowFromForce) {
 
 TEST(HybridSwitch, UnidirectionalNeverReleasesAndDisallowedAxesNeverSwitch) {
   control::HybridSwitch h;
-  h.configure({true, false, true, false, false, false}, 2.0, 1.0, false);
+  ASSERT_EQ(h.configure({{true, false, true, false, false, false}, 2.0, 1.0, false}), "");
   Vec6 f = Vec6::Constant(5.0);
   h.update(f);
   EXPECT_TRUE(h.mode().force(0));
@@ -308,7 +308,7 @@ TEST(HybridSwitch, NoiseCannotReleaseASteadyLightPress) {
   std::normal_distribution<double> noise(0.0, 0.175);
   for (int ticks : {1, 3}) {
     control::HybridSwitch h;
-    h.configure({false, false, true, false, false, false}, 2.0, 1.0, true, ticks);
+    ASSERT_EQ(h.configure({{false, false, true, false, false, false}, 2.0, 1.0, true, ticks}), "");
     h.update(fz(3));
     int releases = 0;
     for (int k = 0; k < 150 * 3600; ++k) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <cmath>
 #include <iterator>
 #include <limits>
 #include <string>
@@ -278,6 +279,41 @@ TEST_F(SafetyTest, TheHoldIsSizedOnEachJointsInertia) {
     EXPECT_NEAR(f.holdKd()[j] / I[j] / 300.0, 2 * w / 300.0, 1e-12) << j;
   }
   EXPECT_GT(f.holdKp()[0] / f.holdKp()[5], 1000.0);  // the shoulder against 0.00093 kg m^2
+}
+
+// No silent fallback: a torque limit of the wrong size (it once became 100 N m on every joint), a
+// joint speed list of the wrong size, a limit that is not a positive finite number are refused in
+// configure with one line naming it, and the filter keeps what it had.
+TEST_F(SafetyTest, ALimitThatDoesNotFitTheArmIsRefusedInConfigure) {
+  struct Case {
+    const char* what;
+    void (*edit)(SafetyLimits&);
+  };
+  const Case cases[] = {
+      {"safety torque limit: found 5 values; allowed 6 (one per joint)",
+       [](SafetyLimits& l) { l.torque_limit = VecJ::Constant(5, 100); }},
+      {"safety torque limit: found 0 values; allowed 6 (one per joint)",
+       [](SafetyLimits& l) { l.torque_limit = VecJ(); }},
+      {"safety torque limit of joint 3: found 0.000000; allowed a finite number > 0.000000",
+       [](SafetyLimits& l) { l.torque_limit[2] = 0; }},
+      {"safety joint speed limit: found 3 values; allowed 6 (one per joint)",
+       [](SafetyLimits& l) { l.joint_speed = VecJ::Constant(3, 1.0); }},
+      {"safety max_force: found nan; allowed a finite number > 0",
+       [](SafetyLimits& l) { l.max_force = std::nan(""); }},
+      {"safety max_turn: found -1.000000; allowed a finite number >= 0",
+       [](SafetyLimits& l) { l.max_turn = -1; }},
+      {"resolver timeout: found 0 cycles; allowed 1 or more",
+       [](SafetyLimits& l) { l.resolver_timeout_cycles = 0; }},
+  };
+  for (const Case& c : cases) {
+    SafetyLimits bad = lim;
+    c.edit(bad);
+    EXPECT_EQ(f.configure(&m, bad, 1.0 / 300), c.what);
+    EXPECT_EQ(f.limits().torque_limit, m.torque_limit) << c.what;  // unchanged
+  }
+  EXPECT_EQ(f.configure(&m, lim, 1.0 / 300), "");
+  // Empty joint speeds are the documented default: the URDF's velocity limits.
+  EXPECT_EQ(f.limits().joint_speed, m.velocity_limit);
 }
 
 }  // namespace

@@ -2,10 +2,12 @@
 // update is finite for random (also singular) states and touches no heap.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <string>
 
 #include "common/alloc_counter.hpp"
+#include "control/stack/control_stack.hpp"
 #include "control/strategies/free_axis.hpp"
 #include "control/strategies/strategy.hpp"
 #include "strategy_fixture.hpp"
@@ -127,6 +129,48 @@ TEST(StrategyRegistry, EveryUpdateIsFiniteAndAllocatesNothing) {
     EXPECT_EQ(bad, 0) << info.type;
     EXPECT_EQ(n, 0) << info.type << " allocated in the control cycle";
   }
+}
+
+// makeStrategy validates against the law's gains table (a size, a range, a NaN) and says which
+// gain; the control stack's live setParams refuses what the running law would not take, without
+// allocating, and keeps the gains it had. The registry fits the run's fixed tables
+// (kMaxStrategies; registry.cpp also checks it at compile time).
+TEST(StrategyRegistry, InvalidGainsAreRefusedWhereTheyAreMadeAndInTheCycle) {
+  StrategyBench b;
+  const control::StrategyInfo& info = *control::findStrategy("integral");
+  const int kfi = control::paramIndex(info, "Kfi");
+  control::ParamValues p = control::defaultParams(info, 6);
+  std::string err;
+  EXPECT_TRUE(control::makeStrategy(info, p, b.model, err)) << err;
+  control::ParamValues bad = p;
+  bad.v[static_cast<std::size_t>(kfi)][2] = 5000;  // range [0, 1000]
+  EXPECT_FALSE(control::makeStrategy(info, bad, b.model, err));
+  EXPECT_EQ(err, "integral gain Kfi: found 5000; allowed a number in [0, 1000] 1/s");
+  bad = p;
+  bad.v[static_cast<std::size_t>(kfi)].resize(3);
+  EXPECT_FALSE(control::makeStrategy(info, bad, b.model, err));
+  EXPECT_EQ(err, "integral gain Kfi: found 3 values; allowed 6");
+  bad = p;
+  bad.n = 2;
+  EXPECT_FALSE(control::makeStrategy(info, bad, b.model, err));
+  EXPECT_NE(err.find("found 2 gains"), std::string::npos) << err;
+
+  control::ControlStack st;
+  control::StackConfig cfg;
+  cfg.safety.torque_limit = b.model.torque_limit;
+  ASSERT_EQ(st.configure(&b.model, cfg), "");
+  st.swapStrategy(control::makeStrategy(info, p, b.model, err), &info, p);
+  control::ParamValues nan = p;
+  nan.v[static_cast<std::size_t>(kfi)][0] = std::nan("");
+  bool applied = true;
+  EXPECT_EQ(countAllocations([&] { applied = st.setParams(nan); }), 0);  // 0 when not counted
+  EXPECT_FALSE(applied);
+  EXPECT_EQ(st.params().v[static_cast<std::size_t>(kfi)], p.v[static_cast<std::size_t>(kfi)]);
+  control::ParamValues more = p;
+  more.v[static_cast<std::size_t>(kfi)].setConstant(7);
+  EXPECT_TRUE(st.setParams(more));
+  EXPECT_EQ(st.params().v[static_cast<std::size_t>(kfi)][4], 7);
+  EXPECT_LE(control::strategies().size(), static_cast<std::size_t>(control::kMaxStrategies));
 }
 
 }  // namespace

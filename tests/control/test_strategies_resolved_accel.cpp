@@ -16,8 +16,9 @@ using control::ParamValues;
 using control::ResolvedAccel;
 using control::StrategyInfo;
 
-Vec6 obstacleAt(const Vec3& c, double r) {
-  Vec6 o = Vec6::Zero();
+/// The obstacle gain: its centre and radius, the four values its gains table gives it.
+VecJ obstacleAt(const Vec3& c, double r) {
+  VecJ o(4);
   o.head<3>() = c;
   o[3] = r;
   return o;
@@ -102,7 +103,7 @@ double passObstacle(double eta) {
   const Vec3 centre = p0 + Vec3(0.01, 0.10, 0);
   auto st = b.make("resolved_accel", [&](const StrategyInfo& i, ParamValues& p) {
     setParam(i, p, "obstacle", obstacleAt(centre, r));
-    setParam(i, p, "eta", Vec6::Constant(eta));
+    setParam(i, p, "eta", eta);
   });
   st->reset(b.s, b.d);
   const Iso3 start = b.s.pose;

@@ -58,7 +58,10 @@ struct StackBench {
     EXPECT_EQ(st.configure(&m, cfg), "");
     const control::StrategyInfo* info = control::findStrategy("integral");
     const control::ParamValues p = control::defaultParams(*info, 6);
-    st.swapStrategy(control::makeStrategy(*info, p, m), info, p);
+    std::string err;
+    auto law = control::makeStrategy(*info, p, m, err);
+    EXPECT_TRUE(law) << err;
+    st.swapStrategy(std::move(law), info, p);
     const StrainGaugeSet g0 = set(seq);
     st.sensor().onSet(g0);
     st.start(0, ddArmQ0(), &g0);

@@ -209,7 +209,9 @@ TEST(Session, ApplyingAnyRequestAllocatesNothing) {
     app::act::Switch sw;
     sw.type = control::strategyIndex(info.type);
     sw.params = s.paramsFor(info, {});
-    sw.strategy = s.makeStrategy(info, sw.params).release();
+    std::string err;
+    sw.strategy = s.makeStrategy(info, sw.params, err).release();
+    ASSERT_NE(sw.strategy, nullptr) << err;
     applyCounted(app::Request{app::act::Action{sw}});
     ls.collectRetired();  // on the UI side: frees the strategy the switch retired
     app::act::Gains g;
