@@ -3,6 +3,8 @@
 #include <cctype>
 #include <charconv>
 
+#include "app/config/scenario.hpp"
+
 namespace forcelab::app {
 
 namespace {
@@ -63,7 +65,7 @@ std::string typeIn(const YAML::Node& root) {
       if (const YAML::Node t = c["type"]; t && t.IsScalar()) return t.Scalar();
     }
   }
-  return "integral";
+  return std::string(kDefaultStrategy);
 }
 
 /// The controller type an override sets, if it sets one.

@@ -2,12 +2,15 @@
 // throws past parseScenario(): every problem becomes one ScenarioError that names the file, the
 // key (dotted path), the line where known, what was found and what is allowed.
 //
-// Every key, its meaning and what it accepts are in one table, app/config/scenario_keys.hpp (the
-// parser's ranges; `forcelab --list-keys` prints it). Every key is optional; unknown keys are
-// errors. Bounds beyond the contract's are sanity limits that keep a run finite. Force axes are
-// each named once. An event needs `t` and at least one action. A null map ("rates:") keeps the
-// defaults; a null list ("events:") is empty. Files over kMaxScenarioBytes or nested deeper than
-// kMaxScenarioNesting are rejected before YAML parsing; a second YAML document is an error.
+// A Scenario holds its consumers' own configuration types (the plant's SurfaceSpec and
+// ActuatorSpec, the controller's TeleopScale, FilterSettings, HybridSettings and SafetyLimits),
+// so their defaults are written once, where they are used. Every key is one row of the key table
+// (app/config/scenario_keys.cpp), which binds it to its member here, with its shape, range, unit
+// and meaning: the parser, --set, the session writer, `forcelab --list-keys` and README's table
+// all come from it. Every key is optional; unknown keys are errors. Bounds beyond the contract's
+// are sanity limits that keep a run finite. A null map ("rates:") keeps the defaults; a null list
+// ("events:") is empty. Files over kMaxScenarioBytes or nested deeper than kMaxScenarioNesting
+// are rejected; a second YAML document is an error.
 #pragma once
 
 #include <array>
@@ -20,11 +23,13 @@
 #include <vector>
 
 #include "app/config/overrides.hpp"
+#include "app/config/urdf_loader.hpp"
 #include "app/config/validate.hpp"
 #include "control/model/arm_description.hpp"
 #include "control/model/types.hpp"
-#include "control/stack/safety_filter.hpp"
+#include "control/stack/control_stack.hpp"
 #include "control/strategies/params.hpp"
+#include "physics/world.hpp"
 
 namespace forcelab::app {
 
@@ -32,8 +37,13 @@ namespace forcelab::app {
 inline constexpr std::size_t kMaxScenarioBytes = 64u << 10;
 inline constexpr int kMaxScenarioNesting = 16;
 
+/// Hz. The defaults are the consumers' own.
 struct Rates {
-  double control = 300, sensor = 416, joystick = 30, interpolator = 150, physics = 3000;  // Hz
+  double control = control::StackConfig{}.control_rate;
+  double sensor = physics::SensorSpec{}.rate;
+  double joystick = control::StackConfig{}.joystick_rate;
+  double interpolator = control::StackConfig{}.interpolator_rate;
+  double physics = physics::WorldConfig{}.physics_rate;
 };
 
 /// The DD Arm II's start pose of the shipped scenarios: tool 5 cm above the table, pointing down.
@@ -44,73 +54,41 @@ struct ArmConfig {
   std::string model_path;                         // resolved absolute path
   /// rad, one per joint of the URDF; default: ddArmQ0() for a six-joint arm, zeros otherwise.
   control::VecJ q0;
-  /// Empty (not given): `ft_sensor` if the URDF has it, else the last link (urdf_loader.hpp).
-  std::string sensor_frame;
-  /// Empty (not given): `tool_tip` if the URDF has it, else the end of the chain.
-  std::string tool_frame;
-  double tip_radius = 0.01;  // m, of the contact tip added to an end effector without one
+  /// What the URDF loader is asked for: the sensor and tool frames (empty: the loader chooses)
+  /// and the radius of the contact tip it adds to an end effector without one.
+  ArmRequest request;
   /// The arm, loaded from `model_path` while the scenario is parsed (shared, never changed).
   std::shared_ptr<const control::ArmDescription> desc;
   [[nodiscard]] int joints() const { return desc ? desc->joints_count() : 0; }
 };
 
-/// Per-joint values have one entry per joint of the arm.
-struct ActuatorConfig {
-  double torque_scale = 1.0;   // delivered / commanded torque
-  control::VecJ torque_limit;  // N m; empty or <0 = from URDF effort
-  control::VecJ friction;      // N m, Coulomb (empty: none)
-  control::VecJ viscous;       // N m s/rad (empty: none)
-};
-
+/// The sensor as a scenario describes it (the plant's SensorSpec and the controller's drop rule
+/// are made from it).
 struct SensorConfig {
-  double noise = 0.1;  // N, std dev of force noise (torque noise scales by `torque_noise_arm`)
-  int drop = 4;        // ignore one of every `drop` sets (0: none)
-  double torque_noise_arm = 0.05;  // m: torque noise std dev = noise * this
-  int resolver_bits = 16;
+  double noise = physics::SensorSpec{}.force_noise;  // N, force noise std dev
+  int drop = control::StackConfig{}.drop;            // ignore one of every `drop` sets (0: none)
+  double torque_noise_arm = 0.05;                    // m: torque noise std dev = noise * this
+  int resolver_bits = physics::SensorSpec{}.resolver_bits;
 };
 
-struct SurfaceConfig {
-  std::string type = "table";  // table (top face, +z task = down) or wall (+z task = +x world)
-  double stiffness = 1.0e4;    // N/m
-  double damping = 20;         // N s/m
-  double friction = 0.3;       // Coulomb coefficient
-  control::Vec3 position = control::Vec3(0.9, 0.0, 0.3);  // m, world: centre of the top face
-  control::Vec3 size = control::Vec3(0.8, 0.8, 0.05);     // m, extents (x, y, thickness)
-};
-
-struct TeleopConfig {
-  double max_speed = 0.2, max_turn = 0.5, max_force = 20, max_torque = 2;
-};
-
-struct FilterConfig {
-  std::array<int, control::kMaxJoints> velocity_window = {5, 5, 5, 3, 3, 3, 3};  // n of eq. 27
-  double force_cutoff = 10;  // a of eq. 5/6, rad/s
-};
+/// The strategy a scenario runs when it names none.
+inline constexpr std::string_view kDefaultStrategy = "integral";
 
 /// A strategy and its gains, as written (values per axis, per joint or one; a single number follows
 /// control::scalarFill: it fills every value, except for task gains whose rotational axes have
 /// their own unit, where it sets x, y, z and the rotational axes keep their defaults).
 struct ControllerConfig {
-  std::string type = "integral";
+  std::string type = std::string(kDefaultStrategy);
   std::map<std::string, control::GainValue> gains;  // only the gains the file sets
   std::map<std::string, int> gain_lines;            // line of each gain, for messages
   int line = 0;
 };
 
-struct HybridConfig {
-  std::array<bool, control::kAxes> force_axes = {false, false, true, false, false, false};
-  double to_force = 2.0, from_force = 1.0;  // N
-  bool bidirectional = true;
-  int release_ticks = 3;  // 150 Hz ticks below from_force before a release (1: the paper's rule)
-};
-
+/// The safety filter's limits, and the real-time watchdog's (control::SafetyLimits::torque_limit
+/// and sensor_rate are not keys: they come from actuator.torque_limit and rates.sensor).
 struct SafetyConfig {
-  double max_force = 150;      // N, measured contact force norm that stops the run
-  double max_speed = 2.0;      // m/s, tool speed that stops the run
-  double max_turn = 10.0;      // rad/s, tool angular speed that stops the run (0: none)
-  control::VecJ joint_speed;   // rad/s per joint (0: none); empty: the URDF's velocity limits
-  double torque_rate = 20000;  // N m/s, per-joint torque rate limit
-  int overrun_limit = 10;      // consecutive real-time overruns that stop the run
+  control::SafetyLimits limits;
+  int overrun_limit = 10;  // consecutive real-time overruns that stop the run
 };
 
 /// The in-memory log of an open-ended desktop session: a ring of this size keeps the newest rows
@@ -145,13 +123,14 @@ struct Scenario {
   std::uint64_t seed = 1;
   Rates rates;
   ArmConfig arm;
-  ActuatorConfig actuator;
+  /// Per joint; empty torque_limit: the URDF's efforts; empty friction (coulomb) and viscous: none.
+  physics::ActuatorSpec actuator;
   SensorConfig sensor;
-  SurfaceConfig surface;
-  TeleopConfig teleop;
-  FilterConfig filters;
+  physics::SurfaceSpec surface;
+  control::TeleopScale teleop;
+  control::FilterSettings filters;
   ControllerConfig controller;
-  HybridConfig hybrid;
+  control::HybridSettings hybrid;
   SafetyConfig safety;
   LogConfig log;
   std::vector<InputEntry> input;

@@ -14,6 +14,7 @@
 #include <initializer_list>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -180,6 +181,9 @@ control::VecJ vecN(const Val& v, int n, const Range& r, bool scalar_fills, bool 
 /// Walks a map, rejecting unknown and repeated keys; calls `fn(name, value)` for each entry. A
 /// null value ("rates:" with nothing) calls nothing (every default).
 void forEach(const Val& m, std::initializer_list<std::string_view> allowed,
+             const std::function<void(const std::string&, const Val&)>& fn);
+/// The same with the allowed names in a list made at run time (the key table's sections).
+void forEach(const Val& m, std::span<const std::string_view> allowed,
              const std::function<void(const std::string&, const Val&)>& fn);
 
 /// The deepest nesting of flow collections and of block sequence dashes on one line: a rough

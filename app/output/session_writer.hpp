@@ -15,9 +15,14 @@
 
 namespace forcelab::app {
 
-/// The scenario text of the simulation's session record (the simulation must have one:
-/// Simulation::Options::record_inputs > 0). `note` goes into the file's first comment.
-std::string sessionScenarioText(const Simulation& sim, const std::string& note);
+/// The simulation's session record as a scenario (the simulation must have one:
+/// Simulation::Options::record_inputs > 0): its scenario, with the record's length, start strategy
+/// and gains, inputs and actions (a gain change as the gains it changed).
+Scenario sessionScenario(const Simulation& sim);
+/// That scenario's text, through the key table's writer (scenarioYaml). `note` goes into the
+/// file's first comment; `nodes` receives the count of YAML nodes written.
+std::string sessionScenarioText(const Simulation& sim, const std::string& note,
+                                std::size_t* nodes = nullptr);
 
 /// Writes it atomically. False with `err` naming the file (or saying why there is nothing to
 /// write); `warning` receives a line when the record is incomplete (inputs or actions beyond its

@@ -7,7 +7,7 @@ namespace forcelab::app {
 ui::Scene sceneOf(const Simulation& sim) {
   ui::Scene s;
   s.arm = &sim.arm();
-  const SurfaceConfig& sc = sim.scenario().surface;
+  const physics::SurfaceSpec& sc = sim.scenario().surface;
   control::Iso3 box = sim.worldToTask();
   box.translate(control::Vec3(0, 0, 0.5 * sc.size.z()));
   s.surface_pose = box;

@@ -45,18 +45,6 @@ class Simulation::SessionInput final : public InputSource {
 
 namespace {
 
-physics::SurfaceSpec surfaceSpec(const SurfaceConfig& s) {
-  physics::SurfaceSpec p;
-  p.kind =
-      s.type == "wall" ? physics::SurfaceSpec::Kind::kWall : physics::SurfaceSpec::Kind::kTable;
-  p.stiffness = s.stiffness;
-  p.damping = s.damping;
-  p.friction = s.friction;
-  p.position = s.position;
-  p.size = s.size;
-  return p;
-}
-
 std::string gainList(const control::StrategyInfo& info) {
   std::string s;
   for (const auto& p : info.params) {
@@ -124,7 +112,9 @@ control::ParamValues Simulation::paramsFor(
   control::ParamValues p = control::defaultParams(info, model_.nj, &joint_inertia_);
   for (std::size_t i = 0; i < info.params.size(); ++i) {
     const auto& spec = info.params[i];
-    if (spec.default_from == "filters.force_cutoff") p.v[i].setConstant(sc_.filters.force_cutoff);
+    if (spec.default_from.empty()) continue;
+    if (const std::optional<double> d = scenarioNumber(sc_, spec.default_from))
+      p.v[i].setConstant(*d);
   }
   for (const auto& [name, value] : gains) {
     const int i = control::paramIndex(info, name);
@@ -194,16 +184,14 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   physics::WorldConfig wc;
   wc.arm = *sim->arm_;
   wc.q0 = sc.arm.q0;
-  wc.surface = surfaceSpec(sc.surface);
-  wc.actuator.torque_scale = sc.actuator.torque_scale;
+  wc.surface = sc.surface;
+  wc.actuator = sc.actuator;
   wc.actuator.torque_limit.resize(nj);
   for (int j = 0; j < nj; ++j) {
     const double given = j < sc.actuator.torque_limit.size() ? sc.actuator.torque_limit[j] : -1;
     wc.actuator.torque_limit[j] =
         given > 0 ? given : sim->arm_->joints[static_cast<std::size_t>(j)].effort;
   }
-  wc.actuator.coulomb = sc.actuator.friction;
-  wc.actuator.viscous = sc.actuator.viscous;
   wc.sensor.rate = sc.rates.sensor;
   wc.sensor.force_noise = sc.sensor.noise;
   wc.sensor.torque_noise = sc.sensor.noise * sc.sensor.torque_noise_arm;
@@ -217,26 +205,17 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   }
   sim->world_to_task_ = physics::taskFrame(wc.surface);
 
-  // The controller side.
+  // The controller side: the scenario holds the stack's own settings.
   control::StackConfig cfg;
   cfg.control_rate = sc.rates.control;
   cfg.interpolator_rate = sc.rates.interpolator;
   cfg.joystick_rate = sc.rates.joystick;
-  cfg.filters.velocity_window = sc.filters.velocity_window;
-  cfg.filters.force_cutoff = sc.filters.force_cutoff;
-  cfg.hybrid.force_axes = sc.hybrid.force_axes;
-  cfg.hybrid.to_force = sc.hybrid.to_force;
-  cfg.hybrid.from_force = sc.hybrid.from_force;
-  cfg.hybrid.bidirectional = sc.hybrid.bidirectional;
-  cfg.hybrid.release_ticks = sc.hybrid.release_ticks;
+  cfg.filters = sc.filters;
+  cfg.hybrid = sc.hybrid;
   cfg.drop = sc.sensor.drop;
-  cfg.teleop = {sc.teleop.max_speed, sc.teleop.max_turn, sc.teleop.max_force, sc.teleop.max_torque};
+  cfg.teleop = sc.teleop;
+  cfg.safety = sc.safety.limits;  // joint_speed empty: the URDF's velocity limits
   cfg.safety.torque_limit = wc.actuator.torque_limit;
-  cfg.safety.max_force = sc.safety.max_force;
-  cfg.safety.max_speed = sc.safety.max_speed;
-  cfg.safety.torque_rate = sc.safety.torque_rate;
-  cfg.safety.max_turn = sc.safety.max_turn;
-  cfg.safety.joint_speed = sc.safety.joint_speed;  // empty: the URDF's velocity limits
   cfg.safety.sensor_rate = sc.rates.sensor;
   cfg.world_to_task = sim->world_to_task_;
   cfg.axes = reachableAxes(sim->model_, sc.arm.q0, sim->world_to_task_.linear().transpose(),

@@ -80,8 +80,8 @@ TEST(Overrides, ScalarKeysListsAndNewKeys) {
       ok(kBase, {"surface.stiffness=1e5", "surface.damping=5", "safety.max_force=80",
                  "duration=1.5", "arm.q0=[0, -0.3, 1.2, 0, 0.7, 0]", "hybrid.force_axes=[z, x]"});
   EXPECT_EQ(s.surface.stiffness, 1e5);
-  EXPECT_EQ(s.surface.damping, 5);    // a key the file does not have
-  EXPECT_EQ(s.safety.max_force, 80);  // a section the file does not have
+  EXPECT_EQ(s.surface.damping, 5);           // a key the file does not have
+  EXPECT_EQ(s.safety.limits.max_force, 80);  // a section the file does not have
   EXPECT_EQ(s.duration, 1.5);
   EXPECT_EQ(s.arm.q0[2], 1.2);
   EXPECT_TRUE(s.hybrid.force_axes[0]);
@@ -115,8 +115,8 @@ TEST(Overrides, IndexIntoADefaultListFillsTheRestFromTheDefault) {
                              "filters.velocity_window[1]=9", "surface.position[2]=0.25"});
   EXPECT_EQ(t.actuator.torque_limit[0], 250);
   EXPECT_EQ(t.actuator.torque_limit[1], t.arm.desc->joints[1].effort);
-  EXPECT_EQ(t.actuator.friction[5], 0.2);
-  EXPECT_EQ(t.actuator.friction[0], 0);
+  EXPECT_EQ(t.actuator.coulomb[5], 0.2);
+  EXPECT_EQ(t.actuator.coulomb[0], 0);
   EXPECT_EQ(t.filters.velocity_window[1], 9);
   EXPECT_EQ(t.filters.velocity_window[0], 5);
   EXPECT_EQ(t.surface.position[2], 0.25);
@@ -134,8 +134,8 @@ TEST(Overrides, IndexIntoAScalarFollowsTheScalarRule) {
   EXPECT_EQ(gain(s, "Kv", 5), 0.1);
   // A per-joint scalar fills every joint.
   const Scenario f = ok("actuator: {friction: 0.5}\n", {"actuator.friction[1]=0"});
-  EXPECT_EQ(f.actuator.friction[0], 0.5);
-  EXPECT_EQ(f.actuator.friction[1], 0);
+  EXPECT_EQ(f.actuator.coulomb[0], 0.5);
+  EXPECT_EQ(f.actuator.coulomb[1], 0);
 }
 
 TEST(Overrides, EventKeys) {

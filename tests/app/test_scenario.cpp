@@ -135,13 +135,13 @@ TEST(Scenario, EveryKeyParsed) {
   EXPECT_TRUE(fs::equivalent(s->arm.model_path, kAssets + "/arms/ddarm2.urdf"));
   EXPECT_EQ(s->actuator.torque_scale, 0.8);
   EXPECT_EQ(s->actuator.torque_limit[2], 150);
-  EXPECT_EQ(s->actuator.friction, Vec6::Constant(0.5));
+  EXPECT_EQ(s->actuator.coulomb, Vec6::Constant(0.5));
   EXPECT_EQ(s->actuator.viscous[3], 0.1);
   EXPECT_EQ(s->sensor.noise, 0.2);
   EXPECT_EQ(s->sensor.drop, 0);
   EXPECT_EQ(s->sensor.torque_noise_arm, 0.04);
   EXPECT_EQ(s->sensor.resolver_bits, 14);
-  EXPECT_EQ(s->surface.type, "wall");
+  EXPECT_EQ(s->surface.kind, forcelab::physics::SurfaceSpec::Kind::kWall);
   EXPECT_EQ(s->surface.stiffness, 2.0e4);
   EXPECT_EQ(s->surface.damping, 30);
   EXPECT_EQ(s->surface.friction, 0.4);
@@ -166,7 +166,7 @@ TEST(Scenario, EveryKeyParsed) {
   EXPECT_EQ(s->hybrid.to_force, 3.0);
   EXPECT_EQ(s->hybrid.from_force, 0.5);
   EXPECT_FALSE(s->hybrid.bidirectional);
-  EXPECT_EQ(s->safety.max_force, 120);
+  EXPECT_EQ(s->safety.limits.max_force, 120);
   EXPECT_EQ(s->safety.overrun_limit, 5);
   ASSERT_EQ(s->input.size(), 2u);
   EXPECT_EQ(s->input[1].t, 1.5);
@@ -290,7 +290,7 @@ TEST(Scenario, ScalarFillsSix) {
       err);
   ASSERT_TRUE(s) << err.str();
   EXPECT_EQ(Vec6(s->actuator.torque_limit), Vec6::Constant(50));
-  EXPECT_EQ(Vec6(s->actuator.friction), Vec6::Constant(0.25));
+  EXPECT_EQ(Vec6(s->actuator.coulomb), Vec6::Constant(0.25));
   for (int n : s->filters.velocity_window) EXPECT_EQ(n, 7);
   // Kfi has one unit on every axis: the scalar fills six.
   EXPECT_EQ(Vec6(s->controller.gains.at("Kfi")), Vec6::Constant(3));
@@ -469,7 +469,7 @@ std::string number(double v) {
 // these through or name another range.)
 TEST(Scenario, KeyTableIsWhatTheParserEnforces) {
   int checked = 0;
-  for (const auto& k : forcelab::app::keys::kScenarioKeys) {
+  for (const auto& k : forcelab::app::scenarioKeys()) {
     if (!k.numeric) continue;
     const auto& r = k.range;
     const std::string key(k.key);
@@ -526,7 +526,7 @@ TEST(Scenario, ReadmeExampleParsesToTheDefaults) {
   EXPECT_EQ(s->sensor.drop, d->sensor.drop);
   EXPECT_EQ(s->sensor.torque_noise_arm, d->sensor.torque_noise_arm);
   EXPECT_EQ(s->sensor.resolver_bits, d->sensor.resolver_bits);
-  EXPECT_EQ(s->surface.type, d->surface.type);
+  EXPECT_EQ(s->surface.kind, d->surface.kind);
   EXPECT_EQ(s->surface.stiffness, d->surface.stiffness);
   EXPECT_EQ(s->surface.damping, d->surface.damping);
   EXPECT_EQ(s->surface.friction, d->surface.friction);
@@ -545,9 +545,9 @@ TEST(Scenario, ReadmeExampleParsesToTheDefaults) {
   EXPECT_EQ(s->hybrid.to_force, d->hybrid.to_force);
   EXPECT_EQ(s->hybrid.from_force, d->hybrid.from_force);
   EXPECT_EQ(s->hybrid.bidirectional, d->hybrid.bidirectional);
-  EXPECT_EQ(s->safety.max_force, d->safety.max_force);
-  EXPECT_EQ(s->safety.max_speed, d->safety.max_speed);
-  EXPECT_EQ(s->safety.torque_rate, d->safety.torque_rate);
+  EXPECT_EQ(s->safety.limits.max_force, d->safety.limits.max_force);
+  EXPECT_EQ(s->safety.limits.max_speed, d->safety.limits.max_speed);
+  EXPECT_EQ(s->safety.limits.torque_rate, d->safety.limits.torque_rate);
   EXPECT_EQ(s->safety.overrun_limit, d->safety.overrun_limit);
   EXPECT_EQ(s->log.memory_mb, d->log.memory_mb);
 }
@@ -590,7 +590,7 @@ TEST(Scenario, TipRadiusKey) {
   ScenarioError err;
   const auto s = parse("arm: {tip_radius: 0.02}\n", err);
   ASSERT_TRUE(s) << err.str();
-  EXPECT_DOUBLE_EQ(s->arm.tip_radius, 0.02);
+  EXPECT_DOUBLE_EQ(s->arm.request.tip_radius, 0.02);
   expectError("arm: {tip_radius: 0}", "arm.tip_radius", 1, "allowed");
   expectError("arm: {tip_radius: 0.5}", "arm.tip_radius", 1, "allowed");
 }
