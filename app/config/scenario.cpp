@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <exception>
 #include <filesystem>
 
@@ -81,7 +82,10 @@ std::optional<Scenario> parseScenarioText(const std::string& text, const std::st
                     " bytes";
       return std::nullopt;
     }
-    std::optional<YAML::Node> root = loadYamlText(text, path, kMaxScenarioNesting, err);
+    YamlLimits lim;
+    lim.max_nesting = kMaxScenarioNesting;
+    lim.max_nodes = std::min(kMaxScenarioNodes, 2 * text.size() + 64);
+    std::optional<YAML::Node> root = loadYamlText(text, path, lim, err);
     if (!root) return std::nullopt;
     Scenario blank;
     blank.file = path;

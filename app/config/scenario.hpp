@@ -9,8 +9,8 @@
 // and meaning: the parser, --set, the session writer, `forcelab --list-keys` and README's table
 // all come from it. Every key is optional; unknown keys are errors. Bounds beyond the contract's
 // are sanity limits that keep a run finite. A null map ("rates:") keeps the defaults; a null list
-// ("events:") is empty. Files over kMaxScenarioBytes or nested deeper than kMaxScenarioNesting
-// are rejected; a second YAML document is an error.
+// ("events:") is empty. Files over kMaxScenarioBytes, nested deeper than kMaxScenarioNesting or
+// of more than kMaxScenarioNodes YAML nodes are rejected; a second YAML document is an error.
 #pragma once
 
 #include <array>
@@ -33,9 +33,13 @@
 
 namespace forcelab::app {
 
-/// Largest scenario accepted, and deepest collection nesting (hostile-input guards).
-inline constexpr std::size_t kMaxScenarioBytes = 64u << 10;
+/// Largest scenario accepted, deepest collection nesting, most YAML nodes (aliases expanded):
+/// the bounds of a parse (hostile input), sized for the longest session the desktop app records
+/// (app/output/session_writer.hpp: its writer checks what it writes against the same three).
+/// 4 Mi nodes take about 2 GB while parsed (yaml-cpp's nodes, about 500 B each).
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{64} << 20;
 inline constexpr int kMaxScenarioNesting = 16;
+inline constexpr std::size_t kMaxScenarioNodes = std::size_t{4} << 20;
 
 /// Hz. The defaults are the consumers' own.
 struct Rates {

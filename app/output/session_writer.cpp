@@ -146,11 +146,21 @@ bool writeSessionScenario(const Simulation& sim, const std::string& path, std::s
     err = "cannot save the session to " + path + ": this run keeps no session record";
     return false;
   }
+  std::size_t nodes = 0;
+  const std::string text = sessionScenarioText(sim, sim.scenario().file, &nodes);
+  // What the reader would refuse is not written: the replay must read what the writer writes.
+  if (text.size() > kMaxScenarioBytes || nodes > kMaxScenarioNodes) {
+    err = "cannot save the session to " + path + ": it is " + std::to_string(text.size()) +
+          " bytes and " + std::to_string(nodes) + " YAML nodes; a scenario, and so the replay, " +
+          "is at most " + std::to_string(kMaxScenarioBytes) + " bytes and " +
+          std::to_string(kMaxScenarioNodes) + " nodes (save sooner: Reset starts a new record)";
+    return false;
+  }
   if (warning != nullptr && (rec->inputs_lost > 0 || rec->actions_lost > 0))
     *warning = "the session record is incomplete (" + std::to_string(rec->inputs_lost) +
                " inputs and " + std::to_string(rec->actions_lost) +
                " actions beyond its capacity): the replay will differ";
-  return writeFileAtomic(path, sessionScenarioText(sim, sim.scenario().file), err);
+  return writeFileAtomic(path, text, err);
 }
 
 }  // namespace forcelab::app

@@ -25,8 +25,9 @@ std::string sessionScenarioText(const Simulation& sim, const std::string& note,
                                 std::size_t* nodes = nullptr);
 
 /// Writes it atomically. False with `err` naming the file (or saying why there is nothing to
-/// write); `warning` receives a line when the record is incomplete (inputs or actions beyond its
-/// capacity).
+/// write, or that the text is more than the scenario reader takes: kMaxScenarioBytes or
+/// kMaxScenarioNodes); `warning` receives a line when the record is incomplete (inputs or
+/// actions beyond its capacity).
 bool writeSessionScenario(const Simulation& sim, const std::string& path, std::string& err,
                           std::string* warning = nullptr);
 

@@ -357,12 +357,13 @@ TEST(Scenario, MissingAndOversizedFiles) {
             "path to an existing scenario file");
   const Tmp tmp("big");
   {
+    // One byte over the limit (sparse: refused from its size, before it is read).
     std::ofstream big(tmp.path("big.yaml"));
     big << "duration: 4\n";
-    for (int i = 0; i < 10000; ++i) big << "# padding padding padding\n";
   }
+  fs::resize_file(tmp.path("big.yaml"), forcelab::app::kMaxScenarioBytes + 1);
   EXPECT_FALSE(parseScenario(tmp.path("big.yaml"), kAssets, err));
-  EXPECT_NE(err.message.find("at most 65536 bytes"), std::string::npos) << err.str();
+  EXPECT_NE(err.message.find("at most 67108864 bytes"), std::string::npos) << err.str();
   // Deep nesting is refused before yaml-cpp recurses.
   EXPECT_NE(failure(std::string(5000, '[')).find("nested"), std::string::npos);
 }

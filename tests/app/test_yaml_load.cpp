@@ -184,4 +184,26 @@ TEST(YamlLoad, TheStopCheckEndsTheParseAtTheNextLook) {
   }
 }
 
+// SIGTERM one second into a parse that takes far longer (a 60 MB plain scalar: yaml-cpp's scanner
+// takes tens of seconds over it, here, and gives no event until its end): the program exits 1
+// with the start-up line, as for a signal while the URDF loads. The shell allows it 10 s after
+// the signal before it kills it (status 137), ten times what the README promises.
+TEST(YamlLoad, SigtermDuringASlowParseEndsTheProgram) {
+  ft::TempDir d;
+  {
+    std::ofstream f(d.file("slow.yaml"));
+    f << "seed: " << std::string(std::size_t{60} << 20, 's') << "\n";
+  }
+  const auto r =
+      ft::runShell(ft::shellQuote(ft::forcelabBin()) + " --headless --scenario " +
+                   ft::shellQuote(d.file("slow.yaml")) + " --out " + ft::shellQuote(d.file("out")) +
+                   " 2>" + ft::shellQuote(d.file("err")) + " & p=$!\nsleep 1; kill -TERM $p\n" +
+                   "i=0; while kill -0 $p 2>/dev/null; do sleep 0.1; i=$((i+1)); " +
+                   "[ $i -gt 100 ] && kill -KILL $p; done\nwait $p; echo $?");
+  EXPECT_EQ(r.out, "1\n");
+  EXPECT_EQ(ft::readText(d.file("err")),
+            "forcelab: interrupted by SIGTERM during start-up; nothing written\n");
+  EXPECT_FALSE(std::filesystem::exists(d.file("out")));
+}
+
 }  // namespace

@@ -7,11 +7,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <numbers>
 #include <thread>
 
 #include "app/config/scenario.hpp"
 #include "app/input/reader.hpp"
 #include "app/output/log_csv.hpp"
+#include "app/output/session_writer.hpp"
 #include "app/runtime/live_session.hpp"
 #include "app/runtime/simulation.hpp"
 #include "common/alloc_counter.hpp"
@@ -270,4 +273,59 @@ TEST(Realtime, ExportWhileTheArmRuns) {
   for (size_t i = 1; i < log.rows; ++i)
     ASSERT_NEAR(log["t"][i] - log["t"][i - 1], 1.0 / 300, 1e-9) << i;
   EXPECT_NEAR(log["t"].front(), 0.0, 1e-12);
+}
+
+// Issue 21 item 9: a session of more than about 1,060 changed samples was written and then refused
+// on replay (scenarios were capped at 64 KiB). The writer and the reader now share one bound
+// (kMaxScenarioBytes, kMaxScenarioNodes, and the parse's own bound on nodes), sized for the
+// desktop app's whole record: 256 Ki changed reader samples (kRecordInputs in front/desktop.cpp).
+// Here a record filled to that capacity, a sample every cycle (joystick = control = physics =
+// 300 Hz, the cheapest cycle; 874 s of session), two axes moving a little in free space so every
+// number has all its digits: written, read back and replayed, the replay's log.csv is the
+// session's byte for byte.
+TEST(LongSession, AFullRecordOf256KiSamplesIsWrittenReadAndReplayedByteForByte) {
+  constexpr std::size_t kSamples = std::size_t{1} << 18;
+  app::ScenarioError err;
+  auto sc = app::parseScenarioText(
+      ft::scenarioText("rates: {control: 300, joystick: 300, interpolator: 300, physics: 300}\n"),
+      ft::assetDir() + "/scenarios/long.yaml", ft::assetDir(), err);
+  ASSERT_TRUE(sc) << err.str();
+  app::Simulation::Options so;
+  so.mode = app::RunMode::kSession;
+  so.record_inputs = kSamples;
+  std::string e;
+  auto sim = app::Simulation::create(*sc, e, so);
+  ASSERT_TRUE(sim) << e;
+  ASSERT_GE(sim->log().capacity(), kSamples);  // the ring keeps the whole session
+  app::LiveInput live;
+  sim->setLiveInput(&live);
+  for (std::size_t k = 0; k < kSamples; ++k) {
+    control::Vec6 d = control::Vec6::Zero();
+    d[0] = 0.02 * std::sin(2 * std::numbers::pi * static_cast<double>(k) / 3000.0);
+    d[2] = 0.02 * std::sin(2 * std::numbers::pi * static_cast<double>(k) / 2000.0 + 1.0);
+    live.publish(d, true);
+    sim->cycle();
+  }
+  const app::SessionRecord* rec = sim->record();
+  ASSERT_NE(rec, nullptr);
+  EXPECT_EQ(rec->inputs.size(), kSamples);
+  EXPECT_EQ(rec->inputs_lost, 0u);
+  EXPECT_EQ(sim->stats().max_force, 0.0);  // free space all along
+
+  ft::TempDir d;
+  std::string werr;
+  ASSERT_TRUE(app::writeSessionScenario(*sim, d.file("session.yaml"), werr)) << werr;
+  const auto replay = app::parseScenario(d.file("session.yaml"), ft::assetDir(), err);
+  ASSERT_TRUE(replay) << err.str();
+  EXPECT_EQ(replay->input.size(), kSamples);
+  RecordProperty("session_bytes",
+                 std::to_string(std::filesystem::file_size(d.file("session.yaml"))));
+  auto run = app::Simulation::create(*replay, e);
+  ASSERT_TRUE(run) << e;
+  while (!run->finished()) run->cycle();
+  ASSERT_TRUE(app::writeLogCsv(sim->log(), sim->joints(), d.file("session.csv"), werr)) << werr;
+  ASSERT_TRUE(app::writeLogCsv(run->log(), run->joints(), d.file("replay.csv"), werr)) << werr;
+  const std::string a = ft::readText(d.file("session.csv"));
+  EXPECT_GT(a.size(), kSamples * 100);
+  EXPECT_TRUE(a == ft::readText(d.file("replay.csv"))) << "the replay differs from the session";
 }
