@@ -21,7 +21,8 @@ constexpr const char* kKeySyntax =
 
 bool isNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; }
 
-/// Splits a key into segments; false on bad syntax.
+/// Splits a key into segments; false on bad syntax. An index is decimal digits (leading zeros
+/// read as the same index: the canonical key has none).
 bool splitKey(const std::string& key, std::vector<Segment>& out) {
   out.clear();
   std::size_t i = 0;
@@ -32,6 +33,7 @@ bool splitKey(const std::string& key, std::vector<Segment>& out) {
     while (i < key.size() && key[i] == '[') {
       ++i;
       std::size_t v = 0;
+      if (i >= key.size() || key[i] < '0' || key[i] > '9') return false;  // no sign, no space
       const auto r = std::from_chars(key.data() + i, key.data() + key.size(), v);
       if (r.ec != std::errc() || r.ptr == key.data() + i) return false;
       i = static_cast<std::size_t>(r.ptr - key.data());
@@ -44,6 +46,21 @@ bool splitKey(const std::string& key, std::vector<Segment>& out) {
     if (key[i] != '.') return false;
     ++i;
   }
+}
+
+/// The key as segments say it: "arm.q0[00]" is "arm.q0[0]".
+std::string canonical(const std::vector<Segment>& segs) {
+  std::string k;
+  for (const Segment& s : segs) {
+    if (!k.empty()) k += '.';
+    k += s.name;
+    for (const std::size_t i : s.index) {
+      k += '[';  // appended piece by piece: GCC 12 warns (-Wrestrict) on "[" + to_string(i)
+      k += std::to_string(i);
+      k += ']';
+    }
+  }
+  return k;
 }
 
 std::string trim(const std::string& s) {
@@ -186,12 +203,16 @@ std::string yamlNumber(double v) {
 }
 
 Override makeOverride(const std::string& key, const std::string& value) {
-  return Override{key + "=" + value, key, value};
+  std::vector<Segment> segs;
+  const std::string k = splitKey(key, segs) ? canonical(segs) : key;
+  return Override{key + "=" + value, k, value};
 }
+
+std::string overrideLabel(const std::string& raw) { return "--set " + cfg::shorten(raw); }
 
 bool parseOverride(const std::string& arg, Override& out, ConfigError& err) {
   err = ConfigError{};
-  err.file = "--set " + arg;
+  err.file = overrideLabel(arg);
   const std::size_t eq = arg.find('=');
   if (eq == std::string::npos) {
     err.message = "found no '='; allowed KEY=VALUE with KEY " + std::string(kKeySyntax);
@@ -206,6 +227,21 @@ bool parseOverride(const std::string& arg, Override& out, ConfigError& err) {
     err.message = "found a malformed key; allowed " + std::string(kKeySyntax);
     return false;
   }
+  out.key = canonical(segs);
+  return true;
+}
+
+bool addOverride(std::vector<Override>& list, const Override& o, ConfigError& err) {
+  for (const Override& before : list) {
+    if (before.key != o.key) continue;
+    err = ConfigError{};
+    err.file = overrideLabel(o.raw);
+    err.key = cfg::shorten(o.key);
+    err.message = "found a second override of the key (also " + overrideLabel(before.raw) +
+                  "); allowed each key once";
+    return false;
+  }
+  list.push_back(o);
   return true;
 }
 
@@ -219,8 +255,8 @@ bool applyOverrides(YAML::Node& root, const ParseOptions& opt, const ListOf& lis
     std::optional<YAML::Node> v = loadValue(o.value, why);
     if (!v) {
       err = ConfigError{};
-      err.file = "--set " + o.raw;
-      err.key = o.key;
+      err.file = overrideLabel(o.raw);
+      err.key = cfg::shorten(o.key);
       err.message = why;
       return false;
     }
@@ -241,8 +277,8 @@ bool applyOverrides(YAML::Node& root, const ParseOptions& opt, const ListOf& lis
       setAt(root, opt.overrides[k], values[k], list_of);
     } catch (const Failure& f) {
       err = ConfigError{};
-      err.file = "--set " + opt.overrides[k].raw;
-      err.key = f.key;
+      err.file = overrideLabel(opt.overrides[k].raw);
+      err.key = cfg::shorten(f.key);
       err.message = f.message;
       return false;
     }

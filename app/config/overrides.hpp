@@ -32,7 +32,7 @@ namespace forcelab::app {
 /// One --set KEY=VALUE.
 struct Override {
   std::string raw;    // KEY=VALUE as given
-  std::string key;    // the key, canonical (no spaces)
+  std::string key;    // the key, canonical (no spaces, no leading zeros in an index)
   std::string value;  // the YAML text after '='
 };
 
@@ -43,11 +43,17 @@ struct ParseOptions {
   bool keep_events = false;
 };
 
-/// Parses "KEY=VALUE" (key syntax only; the value is checked when applied). False with `err`
-/// ("--set ARG: ...", one line).
+/// Parses "KEY=VALUE" (key syntax only; the value is checked when applied). The key is made
+/// canonical ("arm.q0[00]" is "arm.q0[0]"). False with `err` ("--set ARG: ...", one line, ARG
+/// shortened as every quoted input is).
 bool parseOverride(const std::string& arg, Override& out, ConfigError& err);
 /// An override from a key and a value (the sweep's axes).
 Override makeOverride(const std::string& key, const std::string& value);
+/// Appends a user's override to `list`, refusing a second one of the same (canonical) key, as a
+/// file refuses a key given twice. False with `err`.
+bool addOverride(std::vector<Override>& list, const Override& o, ConfigError& err);
+/// "--set ARG" for messages, ARG shortened (cfg::shorten).
+std::string overrideLabel(const std::string& raw);
 
 /// The whole list a key holds once parsed (its default or its scalar rule applied), for an index
 /// into a key the tree does not give as a list: a YAML sequence, or nullopt with `why` ("found

@@ -113,7 +113,7 @@ std::optional<Scenario> parseScenarioText(const std::string& text, const std::st
     Scenario s = blank;
     if (!readTree(*root, s, asset_dir, err)) {
       if (const int k = overrideFor(opt, err.key); k >= 0 && err.whole.empty()) {
-        err.file = "--set " + opt.overrides[static_cast<std::size_t>(k)].raw;
+        err.file = overrideLabel(opt.overrides[static_cast<std::size_t>(k)].raw);
         err.line = 0;
       }
       return std::nullopt;

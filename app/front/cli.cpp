@@ -214,11 +214,10 @@ int runCli(int argc, char** argv) {
       if (i + 1 >= argc) return usageError("--set needs KEY=VALUE");
       Override ov;
       ConfigError ce;
-      if (!parseOverride(argv[++i], ov, ce)) {
+      if (!parseOverride(argv[++i], ov, ce) || !addOverride(o.parse.overrides, ov, ce)) {
         std::fprintf(stderr, "forcelab: %s\n", ce.str().c_str());
         return 2;
       }
-      o.parse.overrides.push_back(ov);
     } else if (a == "--keep-events") {
       o.parse.keep_events = true;
     } else if (a == "--screenshot") {

@@ -252,8 +252,7 @@ int runSweep(int argc, char** argv) {
       if (!v) return usage("--set needs KEY=VALUE");
       Override o;
       ConfigError ce;
-      if (!parseOverride(v, o, ce)) return invalid(ce.str());
-      sets.push_back(o);
+      if (!parseOverride(v, o, ce) || !addOverride(sets, o, ce)) return invalid(ce.str());
     } else if (a == "--merge") {
       merging = true;
     } else if (a.rfind("--", 0) == 0) {

@@ -283,4 +283,47 @@ TEST(Overrides, ProgramRejectsABadOverrideWithOneLineAndWritesNothing) {
   }
 }
 
+// Issue 21's minor cases: an index is decimal, so arm.q0[00] is arm.q0[0], and one key given twice
+// is an error as in a file (it was two accepted overrides of one element); a long argument is
+// quoted shortened (a 130 KB --set was echoed whole).
+TEST(Overrides, AKeyIsGivenOnceWhateverItsIndexLooksLike) {
+  Override a, b;
+  ConfigError e;
+  ASSERT_TRUE(parseOverride("arm.q0[0]=1", a, e)) << e.str();
+  ASSERT_TRUE(parseOverride("arm.q0[00]=2", b, e)) << e.str();
+  EXPECT_EQ(b.key, "arm.q0[0]");
+  std::vector<Override> list;
+  EXPECT_TRUE(forcelab::app::addOverride(list, a, e)) << e.str();
+  EXPECT_FALSE(forcelab::app::addOverride(list, b, e));
+  EXPECT_EQ(e.str(),
+            "--set arm.q0[00]=2: key 'arm.q0[0]': found a second override of the key (also --set "
+            "arm.q0[0]=1); allowed each key once");
+  EXPECT_EQ(list.size(), 1u);
+  for (const char* k : {"arm.q0[-1]=1", "arm.q0[+1]=1", "arm.q0[ 1]=1"}) {
+    EXPECT_FALSE(parseOverride(k, a, e)) << k;
+    EXPECT_NE(e.message.find("malformed key"), std::string::npos) << e.str();
+  }
+  // Through the program: exit 2, one line, nothing written.
+  ft::TempDir dir("forcelab-set-twice");
+  const auto r = ft::runForcelab("--headless --scenario '" + ft::assetDir() +
+                                 "/scenarios/default.yaml' --out '" + dir.file("o") +
+                                 "' --set 'arm.q0[0]=0.1' --set 'arm.q0[00]=0.2'");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(
+      r.err.rfind("forcelab: --set arm.q0[00]=0.2: key 'arm.q0[0]': found a second override", 0),
+      0u)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("o")));
+}
+
+TEST(Overrides, ALongArgumentIsQuotedShortened) {
+  const std::string value(130000, '1');
+  ScenarioError err;
+  EXPECT_FALSE(parse(kBase, {"surface.stiffness=" + value}, err));
+  const std::string m = err.str();
+  EXPECT_LT(m.size(), 400u) << m.substr(0, 400);
+  EXPECT_EQ(m.rfind("--set surface.stiffness=111", 0), 0u) << m.substr(0, 200);
+  EXPECT_NE(m.find("...: key 'surface.stiffness': found "), std::string::npos) << m.substr(0, 400);
+}
+
 }  // namespace
