@@ -295,6 +295,10 @@ inline constexpr std::array kScenarioRows = {
            {}, closed(0, 1000, "rad/s")),
     num<S>("safety.torque_rate", AT(S, safety.limits.torque_rate),
            "N m/s, per-joint torque rate limit", positive(1e9, "N m/s")),
+    num<S>("safety.hold_omega", AT(S, safety.limits.hold_omega),
+           "rad/s, the hold after a stop: a joint PD on each joint's inertia, critically damped "
+           "at this (default 20)",
+           positive(100, "rad/s")),
     whole<S>("safety.overrun_limit", AT(S, safety.overrun_limit),
              "consecutive real-time overruns that stop the run", closed(1, 1e6)),
     num<S>("log.memory_mb", AT(S, log.memory_mb),

@@ -14,6 +14,7 @@
 #include "app/config/scenario.hpp"
 #include "app/config/scenario_keys.hpp"
 #include "app/config/yaml_load.hpp"
+#include "app/runtime/simulation.hpp"
 #include "common/run_forcelab.hpp"
 
 namespace {
@@ -193,6 +194,26 @@ TEST(ScenarioKeys, AnIndexIntoAPerJointKeyFillsItFromItsDefault) {
   EXPECT_EQ(s.safety.limits.joint_speed[1], 0.5);
   EXPECT_EQ(s.safety.limits.joint_speed[0], s.arm.desc->joints[0].velocity);
   EXPECT_EQ(s.safety.limits.joint_speed[5], s.arm.desc->joints[5].velocity);
+}
+
+// A key is its row: safety.hold_omega is one row in the table (its member and its consumer were
+// control::SafetyLimits' already), and it reaches the safety filter's hold, kp = w^2 I_j and
+// kd = 2 w I_j on the same start pose (every other key of it: the tests above).
+TEST(ScenarioKeys, AKeyIsItsRowTheHoldOmegaReachesTheHold) {
+  const std::string path = ft::assetDir() + "/scenarios/keys.yaml";
+  std::string e;
+  auto usual = app::Simulation::create(parsed("", path), e);
+  ASSERT_TRUE(usual) << e;
+  auto stiff = app::Simulation::create(parsed("", path, {"safety.hold_omega=40"}), e);
+  ASSERT_TRUE(stiff) << e;
+  const auto& a = usual->stack().safety();
+  const auto& b = stiff->stack().safety();
+  EXPECT_EQ(b.limits().hold_omega, 40);
+  for (int j = 0; j < 6; ++j) {
+    // The same inertias: only w differs, so the ratios are 4 and 2 to rounding (1e-12).
+    EXPECT_NEAR(b.holdKp()[j] / a.holdKp()[j], 4.0, 1e-12) << j;
+    EXPECT_NEAR(b.holdKd()[j] / a.holdKd()[j], 2.0, 1e-12) << j;
+  }
 }
 
 }  // namespace
