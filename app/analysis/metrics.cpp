@@ -18,9 +18,12 @@ void RunSignals::reserve(std::size_t n) {
   }
   shybrid.reserve(n);
   contact.reserve(n);
-  if (all_signals)
-    for (auto* g : {&filt, &fdot, &xvel, &pos})
+  event.reserve(n);
+  if (all_signals) {
+    for (auto* g : {&filt, &fdot, &xvel, &pos, &refp})
       for (auto& v : *g) v.reserve(n);
+    for (auto& v : tau) v.reserve(n);
+  }
 }
 
 void RunSignals::push(const LogRow& r, std::string_view controller, std::string_view safety_name) {
@@ -34,14 +37,21 @@ void RunSignals::push(const LogRow& r, std::string_view controller, std::string_
       fdot[i].push_back(r.sig.fdot[i]);
       xvel[i].push_back(r.sig.mez_xvel[i]);
       pos[i].push_back(r.sig.mez_p[i]);
+      refp[i].push_back(r.ref_p[i]);
     }
   }
+  if (all_signals)
+    for (std::size_t j = 0; j < tau.size(); ++j) tau[j].push_back(r.tau[j]);
   shybrid.push_back(r.sig.shybrid.bits);
   contact.push_back(r.contact ? 1 : 0);
+  event.push_back(r.event);
   if (!safety_name.empty() && !safety) {
     safety = std::string(safety_name);
     safety_t = r.t;
   }
+  const bool stopped = !safety_name.empty();
+  if (stopped && !prev_stopped_) stops.push_back({t.size() - 1, std::string(safety_name)});
+  prev_stopped_ = stopped;
   if (!controller.empty() &&
       std::find(controllers.begin(), controllers.end(), controller) == controllers.end())
     controllers.emplace_back(controller);
@@ -175,6 +185,8 @@ std::string_view outcomeName(Outcome o) {
       return "contact_lost";
     case Outcome::kSafetyStop:
       return "safety_stop";
+    case Outcome::kFailedExpectation:
+      return "failed_expectation";
     case Outcome::kInvalid:
       return "invalid";
   }

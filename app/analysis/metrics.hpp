@@ -35,6 +35,7 @@
 #include <string_view>
 #include <vector>
 
+#include "app/config/expectations.hpp"
 #include "app/runtime/run_log.hpp"
 
 namespace forcelab::app::analysis {
@@ -53,7 +54,19 @@ struct RunSignals {
   /// Filter_Forc, Fdot, MezXVel, MezP per task axis: kept only with `all_signals` (the desktop
   /// app's reference run draws every plot; the metrics need none of them).
   std::array<std::vector<float>, 6> filt, fdot, xvel, pos;
+  /// Tau per joint and RefP per task axis, also only with `all_signals` (expectations on them).
+  std::array<std::vector<float>, control::kMaxJoints> tau;
+  std::array<std::vector<float>, 6> refp;
   bool all_signals = false;
+  /// The log's `event` column (LogEvent) per row: empty when the source has none (a log.csv read
+  /// back), so only what the other columns say is known of the events.
+  std::vector<std::uint8_t> event;
+  /// Every safety stop's first row and reason, in order (the safety column became set).
+  struct Stop {
+    std::size_t row = 0;
+    std::string reason;
+  };
+  std::vector<Stop> stops;
   std::vector<std::uint8_t> shybrid;  // SHybrid bits (bit i: axis i in force)
   std::vector<std::uint8_t> contact;
   std::optional<std::string> safety;     // the first row's `safety` reason, if any
@@ -64,6 +77,9 @@ struct RunSignals {
   void reserve(std::size_t n);
   /// Appends one row (controller and safety by name; empty: none).
   void push(const LogRow& r, std::string_view controller, std::string_view safety);
+
+ private:
+  bool prev_stopped_ = false;
 };
 
 /// The rows a log ring holds now (any thread; rows overwritten while copying are skipped), at most
@@ -107,19 +123,28 @@ RunMetrics computeMetrics(const RunSignals& s);
 ///   controlled (the tool never held a force contact).
 /// - oscillating: some force axis has no settle_time (outside its settle band at the end).
 /// - settled: everything else.
+/// - failed_expectation: the base scenario's expectations failed (a sweep that classifies by
+///   them: set by the sweep before the classes above, never by classify).
 /// - invalid: the scenario rules reject the point (no run; set by the sweep, never by classify).
-enum class Outcome : std::uint8_t { kSettled, kOscillating, kContactLost, kSafetyStop, kInvalid };
-inline constexpr std::array<Outcome, 5> kOutcomes = {Outcome::kSettled, Outcome::kOscillating,
-                                                     Outcome::kContactLost, Outcome::kSafetyStop,
-                                                     Outcome::kInvalid};
+enum class Outcome : std::uint8_t {
+  kSettled,
+  kOscillating,
+  kContactLost,
+  kSafetyStop,
+  kFailedExpectation,
+  kInvalid
+};
+inline constexpr std::size_t kOutcomeCount = 6;
+inline constexpr std::array<Outcome, kOutcomeCount> kOutcomes = {
+    Outcome::kSettled,    Outcome::kOscillating,       Outcome::kContactLost,
+    Outcome::kSafetyStop, Outcome::kFailedExpectation, Outcome::kInvalid};
 Outcome classify(const RunMetrics& m);
 std::string_view outcomeName(Outcome o);
 std::optional<Outcome> outcomeByName(std::string_view name);
 
-/// The metric names of an axis, in the order results.csv and compare.json give them.
-inline constexpr std::array<std::string_view, 7> kAxisMetricNames = {
-    "peak_force",  "overshoot",      "settle_time",  "steady_error",
-    "ringing_rms", "contact_losses", "first_contact"};
+/// The metric names of an axis, in the order results.csv and compare.json give them (the list is
+/// the scenario parser's too, for expect: entries).
+inline constexpr const auto& kAxisMetricNames = kMetricNames;
 /// One axis metric by name (kAxisMetricNames); none when the metric has no value.
 std::optional<double> axisMetric(const AxisMetrics& a, std::string_view name);
 /// Task axis index of a name (x y z rx ry rz), -1 if none.

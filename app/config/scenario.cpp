@@ -189,10 +189,10 @@ struct Parser {
     arm(findKey(root, "arm"));
     if (root.node.IsNull()) return;  // an empty file: every default
     // Duration is needed by the events' check; read it first.
-    std::optional<Val> events_val, input_val;
+    std::optional<Val> events_val, input_val, expect_val;
     forEach(root,
             {"duration", "seed", "rates", "arm", "actuator", "sensor", "surface", "teleop",
-             "filters", "controller", "hybrid", "safety", "log", "input", "events"},
+             "filters", "controller", "hybrid", "safety", "log", "input", "events", "expect"},
             [&](const std::string& k, const Val& v) {
               if (k == "duration") {
                 s.duration = number(v, keys::range("duration"));
@@ -226,6 +226,8 @@ struct Parser {
                 input_val = v;
               } else if (k == "events") {
                 events_val = v;
+              } else if (k == "expect") {
+                expect_val = v;
               }
             });
     if (input_val) input(*input_val);
@@ -242,6 +244,8 @@ struct Parser {
                     s.duration, s.rates.control, s.duration * s.rates.control, kMaxCycles);
       throw Fail{"duration", line, buf};
     }
+    // Last: the checks refer to the duration, the rates, the force axes, the joints and events.
+    if (expect_val) s.expect = parseExpectations(*expect_val, s);
   }
 
   void rates(const Val& m) {

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "app/config/expectations.hpp"
 #include "app/config/overrides.hpp"
 #include "app/config/validate.hpp"
 #include "control/model/arm_description.hpp"
@@ -156,6 +157,7 @@ struct Scenario {
   LogConfig log;
   std::vector<InputEntry> input;
   std::vector<Event> events;
+  std::vector<Expectation> expect;  // the checks its run must pass (app/config/expectations.hpp)
 };
 
 /// A problem in the scenario (see app/config/validate.hpp).

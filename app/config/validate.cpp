@@ -275,6 +275,11 @@ control::VecJ vecN(const Val& v, int n, const Range& r, bool scalar_fills, bool 
 /// Walks a map, rejecting unknown and repeated keys; calls `fn(name, value)` for each entry.
 void forEach(const Val& m, std::initializer_list<std::string_view> allowed,
              const std::function<void(const std::string&, const Val&)>& fn) {
+  forEach(m, std::vector<std::string_view>(allowed), fn);
+}
+
+void forEach(const Val& m, const std::vector<std::string_view>& allowed,
+             const std::function<void(const std::string&, const Val&)>& fn) {
   std::string list;
   for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
   if (m.node.IsNull()) return;  // "rates:" with nothing: every default

@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "control/model/types.hpp"
 
@@ -185,6 +186,9 @@ control::VecJ vecN(const Val& v, int n, const Range& r, bool scalar_fills, bool 
 /// Walks a map, rejecting unknown and repeated keys; calls `fn(name, value)` for each entry. A
 /// null value ("rates:" with nothing) calls nothing (every default).
 void forEach(const Val& m, std::initializer_list<std::string_view> allowed,
+             const std::function<void(const std::string&, const Val&)>& fn);
+/// The same with the allowed keys from a table (a list built at run time).
+void forEach(const Val& m, const std::vector<std::string_view>& allowed,
              const std::function<void(const std::string&, const Val&)>& fn);
 
 /// The deepest nesting of flow collections and of block sequence dashes on one line: a rough

@@ -13,6 +13,7 @@
 #include "app/front/figures.hpp"
 #include "app/front/headless.hpp"
 #include "app/front/report.hpp"
+#include "app/front/test_cmd.hpp"
 #include "app/input/virtual_pad.hpp"
 #include "app/runtime/rt.hpp"
 #include "control/strategies/strategy.hpp"
@@ -30,6 +31,8 @@ constexpr const char* kUsage =
     "       forcelab compare RUN [RUN ...] --out DIR        metrics and forces of runs side by "
     "side\n"
     "       forcelab --list-keys                            every scenario key and its range\n"
+    "       forcelab test PATH... [--jobs N] [--junit FILE] run the scenarios' expectations\n"
+    "                [--out DIR] [--keep-logs] [--set K=V] [--filter GLOB]\n"
     "       forcelab --help | --version\n"
     "\n"
     "  --scenario FILE     scenario (YAML); default assets/scenarios/default.yaml\n"
@@ -44,6 +47,7 @@ constexpr const char* kUsage =
     "  --set KEY=VALUE     override a scenario key (repeatable): surface.stiffness=1e5,\n"
     "                      controller.type=impedance, controller.gains.Kv[2]=150, arm.q0[3]=0.1\n"
     "  --keep-events       with --set controller.type: keep the original strategy's event gains\n"
+    "  --no-expect         drop the scenario's expectations (expect:) for this run\n"
     "  --mapping FILE      (desktop app) gamepad and keyboard mapping\n"
     "                      (default assets/mappings/default.yaml)\n"
     "  --gamecontrollerdb FILE  (desktop app) SDL community controller mappings to load\n"
@@ -65,7 +69,8 @@ constexpr const char* kUsage =
     "safety stop, and where the files are.\n"
     "Exit status: 0 finished (also after SIGINT/SIGTERM during the run, with what was logged),\n"
     "1 other error (also SIGINT/SIGTERM before the run started: nothing written), 2 invalid\n"
-    "input, 3 a safety stop fired.\n";
+    "input, 3 a safety stop fired (that the scenario's expectations do not ask for), 4 an\n"
+    "expectation failed.\n";
 
 int usageError(const std::string& msg) {
   sayError(msg + " (see forcelab --help)");
@@ -141,8 +146,9 @@ int runCli(int argc, char** argv) {
   programSignals();
   if (argc > 1 && std::strcmp(argv[1], "compare") == 0) return runCompare(argc - 2, argv + 2);
   if (argc > 1 && std::strcmp(argv[1], "sweep") == 0) return runSweep(argc - 2, argv + 2);
+  if (argc > 1 && std::strcmp(argv[1], "test") == 0) return runTest(argc - 2, argv + 2);
   Options o;
-  bool list = false, list_keys = false, scenario_given = false;
+  bool list = false, list_keys = false, scenario_given = false, no_expect = false;
   std::string virtual_pad, mapping_file;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -221,6 +227,8 @@ int runCli(int argc, char** argv) {
       o.parse.overrides.push_back(ov);
     } else if (a == "--keep-events") {
       o.parse.keep_events = true;
+    } else if (a == "--no-expect") {
+      no_expect = true;
     } else if (a == "--screenshot") {
       if (!value(o.screenshot)) return usageError("--screenshot needs a FILE.png");
     } else {
@@ -264,6 +272,7 @@ int runCli(int argc, char** argv) {
     }
   }
 
+  if (no_expect) o.parse.overrides.push_back(dropExpectations());  // after every --set
   ScenarioError err;
   auto sc = parseScenario(o.scenario, FORCELAB_ASSET_DIR, err, o.parse);
   if (!sc) {

@@ -122,6 +122,8 @@ ImU32 classColor(analysis::Outcome o) {
       return IM_COL32(80, 120, 235, 255);
     case analysis::Outcome::kSafetyStop:
       return IM_COL32(220, 50, 50, 255);
+    case analysis::Outcome::kFailedExpectation:
+      return IM_COL32(170, 60, 200, 255);
     case analysis::Outcome::kInvalid:
       return IM_COL32(130, 130, 130, 255);
   }
@@ -179,12 +181,18 @@ ui::MapFigure mapFigureOf(const sweep::Spec& spec, const sweep::Results& results
   f.y_values = ay.numbers;
   f.x_log = geometric(ax);
   f.y_log = geometric(ay);
+  // The legend: every class, failed_expectation only when the sweep classifies by expectations;
+  // a cell's class is its legend index.
+  std::array<int, analysis::kOutcomeCount> legend{};
+  for (analysis::Outcome o : analysis::kOutcomes) {
+    legend[static_cast<std::size_t>(o)] = static_cast<int>(f.classes.size());
+    if (o == analysis::Outcome::kFailedExpectation && !spec.by_expectations) continue;
+    f.classes.emplace_back(std::string(analysis::outcomeName(o)), classColor(o));
+  }
   for (const auto& cell : map.cells) {
-    f.cls.push_back(cell.cls);
+    f.cls.push_back(cell.cls < 0 ? -1 : legend[static_cast<std::size_t>(cell.cls)]);
     f.shade.push_back(cell.shade ? *cell.shade : std::numeric_limits<double>::quiet_NaN());
   }
-  for (analysis::Outcome o : analysis::kOutcomes)
-    f.classes.emplace_back(std::string(analysis::outcomeName(o)), classColor(o));
   if (spec.map.line)
     f.line =
         ui::MapFigure::Line{spec.map.line->slope, spec.map.line->intercept, spec.map.line->label};

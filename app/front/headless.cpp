@@ -1,11 +1,14 @@
 #include "app/front/headless.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <set>
 
+#include "app/analysis/run_judge.hpp"
 #include "app/front/report.hpp"
 #include "app/output/run_outputs.hpp"
 #include "app/output/screenshot.hpp"
@@ -18,15 +21,6 @@ namespace forcelab::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-/// Runs every cycle as fast as the machine allows (single thread: deterministic).
-void runFast(Simulation& sim) {
-  while (!sim.finished() && !stop_signals::requested()) {
-    const auto t0 = Clock::now();
-    sim.cycle();
-    sim.recordCycleTime(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-  }
-}
 
 /// Runs the same cycles in the periodic real-time thread, paced at the control rate.
 bool runRealtime(std::unique_ptr<Simulation>& sim, std::string& timing, std::string& err) {
@@ -45,13 +39,49 @@ std::string count(long n, const char* one, const char* many) {
 
 }  // namespace
 
+void runFast(Simulation& sim, bool progress) {
+  // The progress line: only on a terminal, checked every 256 cycles (outside the cycle), first
+  // drawn after a second of wall time, then four times a second; erased at the end.
+  const auto t0 = Clock::now();
+  auto next = t0 + std::chrono::seconds(1);
+  bool drawn = false;
+  const double rate = sim.scenario().rates.control;
+  while (!sim.finished() && !stop_signals::requested()) {
+    const auto c0 = Clock::now();
+    sim.cycle();
+    const auto c1 = Clock::now();
+    sim.recordCycleTime(std::chrono::duration<double, std::micro>(c1 - c0).count());
+    if (progress && (sim.cycleIndex() & 255) == 0 && c1 >= next) {
+      const double wall = std::chrono::duration<double>(c1 - t0).count();
+      const double simulated = static_cast<double>(sim.cycleIndex()) / rate;
+      std::fprintf(stderr, "\r\033[Kforcelab: %.1f of %.1f s simulated, %.3gx real time", simulated,
+                   sim.scenario().duration, simulated / wall);
+      std::fflush(stderr);
+      drawn = true;
+      next = c1 + std::chrono::milliseconds(250);
+    }
+  }
+  if (drawn) {
+    std::fputs("\r\033[K", stderr);
+    std::fflush(stderr);
+  }
+}
+
+bool progressTerminal() { return ::isatty(2) != 0; }
+
 int interruptedAtStart() {
   sayError(std::string("interrupted by ") + stop_signals::name(stop_signals::signal()) +
            " during start-up; nothing written");
   return 1;
 }
 
-std::string runSummaryLine(const Simulation& sim, const std::string& out_dir) {
+int runExitStatus(const Simulation& sim, bool stop_expected, bool expectation_failed) {
+  if (sim.stats().safety && !stop_expected) return 3;
+  return expectation_failed ? kExitExpectationFailed : 0;
+}
+
+std::string runSummaryLine(const Simulation& sim, const std::string& out_dir,
+                           const std::string& expect) {
   const RunStats& st = sim.stats();
   // The real-time factor as summary.json has it (cycles over the control rate); the simulated time
   // is the last cycle's (the log's last t).
@@ -83,6 +113,7 @@ std::string runSummaryLine(const Simulation& sim, const std::string& out_dir) {
   if (sim.mode() == RunMode::kScenario && !sim.finished())
     s += "; interrupted at t = " + fmt("%.3f", sim.time()) + " s";
   s += "; wrote " + out_dir + "/log.csv and " + out_dir + "/summary.json";
+  if (!expect.empty()) s += "; " + expect;
   return s;
 }
 
@@ -118,7 +149,7 @@ int runHeadless(const Scenario& sc, const Options& o) {
       return 1;
     }
   } else {
-    runFast(*sim);
+    runFast(*sim, !o.quiet && progressTerminal());
   }
   sim->stats().wall_s = std::chrono::duration<double>(Clock::now() - w0).count();
   if (stop_signals::requested()) {
@@ -126,7 +157,10 @@ int runHeadless(const Scenario& sc, const Options& o) {
   }
   // The outputs before anything else is said: a closed stdout or stderr cannot cost the files.
   // The stop handler stays installed: a second Ctrl-C during the write lets it finish.
-  if (!writeRunOutputs(*sim, o.out, err)) {
+  const analysis::Judgement verdict = analysis::judgeRun(*sim);
+  const ExpectReport report{sim->scenario().expect.empty() ? nullptr : &verdict.results,
+                            verdict.wall_s};
+  if (!writeRunOutputs(*sim, o.out, err, false, nullptr, report)) {
     sayError(err);
     return 1;
   }
@@ -137,13 +171,15 @@ int runHeadless(const Scenario& sc, const Options& o) {
     }
   }
   if (!timing.empty() && !o.quiet) sayError("real-time thread: " + timing);
-  if (!o.quiet) sayOut(runSummaryLine(*sim, o.out) + "\n");
+  const std::string expect = analysis::expectSummary(verdict.results);
+  if (!o.quiet) sayOut(runSummaryLine(*sim, o.out, expect) + "\n");
   if (sim->stats().safety) {
     sayError("safety stop: " + std::string(control::safetyReasonName(*sim->stats().safety)) +
-             " (t = " + fmt("%.3f", sim->stats().safety_t) + " s)");
-    return 3;
+             " (t = " + fmt("%.3f", sim->stats().safety_t) + " s)" +
+             (verdict.stop_expected ? ", as the scenario expects" : ""));
   }
-  return 0;
+  if (verdict.failed()) sayError(expect);
+  return runExitStatus(*sim, verdict.stop_expected, verdict.failed());
 }
 
 }  // namespace forcelab::app

@@ -288,6 +288,16 @@ int runSweep(int argc, char** argv) {
   fixed.overrides = sets;
   auto base = parseScenarioText(*base_text, spec->scenario_path, FORCELAB_ASSET_DIR, se, fixed);
   if (!base) return invalid(se.str());
+  if (spec->by_expectations && base->expect.empty()) {
+    ConfigError ae;
+    ae.file = spec->file;
+    ae.line = spec->classify_line;
+    ae.key = "classify";
+    ae.message = "found expectations, but the base scenario " + spec->scenario_path +
+                 " has no expect: block; allowed metrics, or a base scenario with expectations";
+    return invalid(ae.str());
+  }
+  spec->expectations = base->expect.size();
   std::vector<int> metric_axes;
   for (int a = 0; a < control::kAxes; ++a)
     if (base->hybrid.force_axes[static_cast<std::size_t>(a)]) metric_axes.push_back(a);

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -12,7 +13,8 @@
 
 namespace forcelab::app {
 
-std::string summaryJson(const Simulation& sim, const SessionSummary* session) {
+std::string summaryJson(const Simulation& sim, const SessionSummary* session,
+                        const ExpectReport& expect) {
   const RunStats& st = sim.stats();
   nlohmann::ordered_json j;
   j["controller"] = sim.activeController();
@@ -46,6 +48,30 @@ std::string summaryJson(const Simulation& sim, const SessionSummary* session) {
                 {"contact", sim.world().truth().contact}};
   j["log_rows"] = sim.log().size();
   j["interrupted"] = sim.mode() == RunMode::kScenario && !sim.finished();
+  if (expect.results != nullptr) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    int met = 0, failed = 0;
+    for (const ExpectResult& r : *expect.results) {
+      nlohmann::ordered_json e;
+      e["line"] = r.line;
+      e["text"] = r.text;
+      e["state"] = std::string(stateName(r.state));
+      e["pass"] = r.state == ExpectState::kPending
+                      ? nlohmann::ordered_json(nullptr)
+                      : nlohmann::ordered_json(r.state == ExpectState::kPass);
+      e["measured"] = r.measured && std::isfinite(*r.measured) ? nlohmann::ordered_json(*r.measured)
+                                                               : nlohmann::ordered_json(nullptr);
+      e["measured_text"] = r.measured_text;
+      if (!r.why.empty()) e["why"] = r.why;
+      met += r.state == ExpectState::kPass;
+      failed += r.state == ExpectState::kFail;
+      list.push_back(e);
+    }
+    j["expectations"] = list;
+    j["expectations_met"] = met;
+    j["expectations_failed"] = failed;
+    j["expect_wall_s"] = expect.wall_s;
+  }
   if (session != nullptr) {
     nlohmann::ordered_json s, r;
     for (const auto& x : session->routines)
@@ -116,12 +142,12 @@ bool makeOutputDir(const std::string& dir, std::string& err) {
 }
 
 bool writeRunOutputs(const Simulation& sim, const std::string& dir, std::string& err, bool live,
-                     const SessionSummary* session) {
+                     const SessionSummary* session, const ExpectReport& expect) {
   if (!makeOutputDir(dir, err)) return false;
   const std::string summary_path = dir + "/summary.json", log_path = dir + "/log.csv";
   AtomicFile summary, log;
   if (!summary.open(summary_path, err)) return false;
-  summary.write(summaryJson(sim, session));
+  summary.write(summaryJson(sim, session, expect));
   if (!summary.finish(err)) return false;
   if (!log.open(log_path, err)) return false;
   writeLogRows(log, sim.log(), sim.joints(), live);

@@ -21,8 +21,16 @@ struct SessionSummary {
   int window_w = 0, window_h = 0, display_w = 0, display_h = 0;
 };
 
-/// summary.json's text (the contract's keys and forcelab's additions).
-std::string summaryJson(const Simulation& sim, const SessionSummary* session = nullptr);
+/// The run's expectations as judged (app/analysis/run_judge.hpp), for summary.json.
+struct ExpectReport {
+  const std::vector<ExpectResult>* results = nullptr;
+  double wall_s = 0;  // s the evaluation took
+};
+
+/// summary.json's text (the contract's keys and forcelab's additions; `expectations` lists each
+/// check with its line, text, state, pass and measured value).
+std::string summaryJson(const Simulation& sim, const SessionSummary* session = nullptr,
+                        const ExpectReport& expect = {});
 
 /// Creates `dir` if missing and writes summary.json and log.csv into it: both are written, synced
 /// and closed into their temporaries first (a full disk or a file-size limit fails here, leaving
@@ -30,7 +38,8 @@ std::string summaryJson(const Simulation& sim, const SessionSummary* session = n
 /// again: never a log.csv without its summary.json). `live`: the control thread is still running
 /// (an export). False with `err` (one line naming the file).
 bool writeRunOutputs(const Simulation& sim, const std::string& dir, std::string& err,
-                     bool live = false, const SessionSummary* session = nullptr);
+                     bool live = false, const SessionSummary* session = nullptr,
+                     const ExpectReport& expect = {});
 
 /// Checks, before a run and without creating anything, that `dir` can hold the outputs: it is a
 /// folder the process may write in, or it can be created (its nearest existing ancestor is such a

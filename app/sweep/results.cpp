@@ -74,12 +74,15 @@ std::string resultsHeader(const Spec& spec, const std::vector<int>& metric_axes)
       h += '.';
       h += m;
     }
+  if (spec.by_expectations)
+    for (std::size_t i = 0; i < spec.expectations; ++i) h += ",expect[" + std::to_string(i) + "]";
   h += ",reason\n";
   return h;
 }
 
 std::string resultsRow(const Spec& spec, std::size_t index, const std::vector<int>& metric_axes,
-                       const an::RunMetrics* metrics, an::Outcome cls, const std::string& reason) {
+                       const an::RunMetrics* metrics, an::Outcome cls, const std::string& reason,
+                       const std::vector<ExpectResult>* expect) {
   std::vector<std::size_t> vi;
   std::size_t si = 0;
   spec.decompose(index, vi, si);
@@ -94,6 +97,11 @@ std::string resultsRow(const Spec& spec, std::size_t index, const std::vector<in
       if (m) r += metricText(an::axisMetric(*m, name));
     }
   }
+  if (spec.by_expectations)
+    for (std::size_t i = 0; i < spec.expectations; ++i) {
+      r += ',';
+      if (expect && i < expect->size()) r += metricText((*expect)[i].measured);
+    }
   r += ',';
   r += csvCell(reason);
   r += '\n';
@@ -143,6 +151,11 @@ bool parseResults(const std::string& text, const std::string& file, Results& out
     out.metric_axes.push_back(axis);
     m += an::kAxisMetricNames.size();
   }
+  // A sweep classified by expectations has a column per expectation before `reason`.
+  std::size_t expect_cols = 0;
+  while (m + expect_cols < head.size() && head[m + expect_cols].rfind("expect[", 0) == 0)
+    ++expect_cols;
+  m += expect_cols;
   if (m + 1 != head.size() || head[m] != "reason")
     return fail(1, "found an unexpected header; allowed a forcelab results.csv");
   long n = 1;
@@ -176,6 +189,7 @@ bool parseResults(const std::string& text, const std::string& file, Results& out
       }
       r.metrics.push_back(v);
     }
+    k += expect_cols;
     r.reason = cells[k];
     out.rows.push_back(std::move(r));
   }
@@ -194,10 +208,12 @@ int severity(an::Outcome o) {
       return 2;
     case an::Outcome::kSafetyStop:
       return 3;
-    case an::Outcome::kInvalid:
+    case an::Outcome::kFailedExpectation:
       return 4;
+    case an::Outcome::kInvalid:
+      return 5;
   }
-  return 4;
+  return 5;
 }
 
 }  // namespace
@@ -269,8 +285,9 @@ std::optional<SweepDir> openSweep(const std::string& path, ConfigError& err) {
   if (fs::is_directory(csv, ec)) csv /= "results.csv";
   if (!fs::exists(csv, ec)) {
     err.file = csv.string();
-    err.message = "found no file there; allowed a sweep's results.csv (or its folder), with its "
-                  "sweep.json beside it";
+    err.message =
+        "found no file there; allowed a sweep's results.csv (or its folder), with its "
+        "sweep.json beside it";
     return std::nullopt;
   }
   s.dir = csv.parent_path().string();

@@ -5,6 +5,7 @@
 // results.csv: a header, then one row per point in index order:
 //   <every axis key as written in the spec>, seed, class, safety_stop,
 //   <for each force axis A of the base scenario, each metric M of analysis::kAxisMetricNames> A.M,
+//   <with classify: expectations, one column per expectation of the base scenario> expect[i],
 //   reason
 // Metrics with 6 significant digits (empty where a metric has no value), `reason` the one-line
 // message of an invalid point (empty otherwise), cells quoted as RFC 4180 when they hold a comma
@@ -27,9 +28,12 @@ namespace forcelab::app::sweep {
 /// The header row (with its newline). `metric_axes`: task axis indices, ascending.
 std::string resultsHeader(const Spec& spec, const std::vector<int>& metric_axes);
 /// Point `index`'s row (with its newline): from its metrics, or invalid with `reason`.
+/// `expect`: the point's expectations judged (a sweep that classifies by them; each column the
+/// value measured, empty where none).
 std::string resultsRow(const Spec& spec, std::size_t index, const std::vector<int>& metric_axes,
                        const analysis::RunMetrics* metrics, analysis::Outcome cls,
-                       const std::string& reason);
+                       const std::string& reason,
+                       const std::vector<ExpectResult>* expect = nullptr);
 
 /// One row of results.csv, read back.
 struct ResultRow {

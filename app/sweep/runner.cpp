@@ -8,18 +8,15 @@
 #include <mutex>
 #include <thread>
 
+#include "app/analysis/expect_eval.hpp"
 #include "app/config/scenario.hpp"
 #include "app/output/log_csv.hpp"
 #include "app/runtime/rt.hpp"
 #include "app/runtime/simulation.hpp"
+#include "app/sweep/pool.hpp"
 #include "app/sweep/results.hpp"
 
 namespace forcelab::app::sweep {
-
-int workerCount(int jobs) {
-  if (jobs > 0) return jobs;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
 
 Runner::Runner(const Spec& spec, std::string base_text, std::string asset_dir,
                std::vector<int> metric_axes)
@@ -38,6 +35,9 @@ PointResult Runner::run(std::size_t index, const std::string& logs_dir) const {
   };
   ParseOptions po;
   po.overrides = spec_.overrides(index);
+  // Unless the sweep classifies by them, a point's expectations are not read (a duration on an
+  // axis must not make a point invalid for a window it does not judge).
+  if (!spec_.by_expectations) po.overrides.push_back(dropExpectations());
   ScenarioError se;
   const std::optional<Scenario> sc =
       parseScenarioText(base_text_, spec_.scenario_path, asset_dir_, se, po);
@@ -50,9 +50,17 @@ PointResult Runner::run(std::size_t index, const std::string& logs_dir) const {
     if ((sim->cycleIndex() & 1023) == 0 && stop_signals::requested()) return out;
     sim->cycle();
   }
-  const analysis::RunMetrics m = analysis::computeMetrics(analysis::signalsOf(sim->log()));
+  const analysis::RunSignals s =
+      analysis::signalsOf(sim->log(), SIZE_MAX, analysis::expectNeedsAllSignals(sc->expect));
+  const analysis::RunMetrics m = analysis::computeMetrics(s);
   out.cls = analysis::classify(m);
-  out.row = resultsRow(spec_, index, metric_axes_, &m, out.cls, "");
+  std::vector<ExpectResult> judged;
+  if (spec_.by_expectations) {
+    judged = analysis::evaluateExpectations(sc->expect, s, m, true);
+    if (analysis::tally(judged).failed > 0) out.cls = analysis::Outcome::kFailedExpectation;
+  }
+  out.row = resultsRow(spec_, index, metric_axes_, &m, out.cls, "",
+                       spec_.by_expectations ? &judged : nullptr);
   if (!logs_dir.empty()) {
     const std::string path =
         (std::filesystem::path(logs_dir) / (std::to_string(index) + ".csv")).string();
@@ -70,60 +78,32 @@ bool Runner::runAll(const RunOptions& opt, std::vector<PointResult>& results,
   std::vector<std::size_t> indices;
   for (std::size_t i = opt.shard; i < spec_.points(); i += opt.shards) indices.push_back(i);
   results.assign(indices.size(), PointResult{});
-  std::atomic<std::size_t> next{0}, done{0};
-  std::array<std::atomic<std::size_t>, 5> classes{};
-  std::atomic<bool> failed{false};
+  std::array<std::atomic<std::size_t>, analysis::kOutcomeCount> classes{};
   std::mutex mu;
-  std::condition_variable cv;
-  auto worker = [&] {
-    while (!stop_signals::requested() && !failed.load()) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= indices.size()) break;
-      PointResult r = run(indices[k], opt.logs_dir);
-      if (r.row.empty()) {  // interrupted mid-run, or its log could not be written
-        if (!r.error.empty()) {
-          std::lock_guard<std::mutex> lock(mu);
-          if (err.empty()) err = r.error;
-          failed.store(true);
-        }
-        break;
-      }
-      classes[static_cast<std::size_t>(r.cls)].fetch_add(1);
-      results[k] = std::move(r);
-      if (done.fetch_add(1) + 1 == indices.size()) {
+  auto job = [&](std::size_t k) {
+    PointResult r = run(indices[k], opt.logs_dir);
+    if (r.row.empty()) {  // interrupted mid-run, or its log could not be written
+      if (!r.error.empty()) {
         std::lock_guard<std::mutex> lock(mu);
-        cv.notify_all();
+        if (err.empty()) err = r.error;
+        return false;
       }
+      return true;  // a stop signal: the pool stops taking points
     }
+    classes[static_cast<std::size_t>(r.cls)].fetch_add(1);
+    results[k] = std::move(r);
+    return true;
   };
-  const int n = std::min<int>(workerCount(opt.jobs),
-                              static_cast<int>(std::max<std::size_t>(1, indices.size())));
-  const auto t0 = std::chrono::steady_clock::now();
-  auto report = [&] {
+  auto tick = [&](const PoolStatus& ps) {
     if (!opt.progress) return;
     Progress p;
-    p.done = done.load();
-    p.total = indices.size();
-    p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    p.done = ps.done;
+    p.total = ps.total;
+    p.elapsed_s = ps.elapsed_s;
     for (std::size_t c = 0; c < classes.size(); ++c) p.classes[c] = classes[c].load();
     opt.progress(p);
   };
-  std::vector<std::thread> threads;
-  threads.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) threads.emplace_back(worker);
-  {
-    std::unique_lock<std::mutex> lock(mu);
-    while (true) {
-      cv.wait_for(lock, std::chrono::duration<double>(opt.progress_period_s));
-      if (done.load() == indices.size() || stop_signals::requested() || failed.load()) break;
-      lock.unlock();
-      report();
-      lock.lock();
-    }
-  }
-  for (auto& t : threads) t.join();
-  report();
-  return !stop_signals::requested() && !failed.load() && done.load() == indices.size();
+  return runPool(indices.size(), opt.jobs, job, tick, opt.progress_period_s) && err.empty();
 }
 
 }  // namespace forcelab::app::sweep

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/analysis/metrics.hpp"
+#include "app/sweep/pool.hpp"
 #include "app/sweep/spec.hpp"
 
 namespace forcelab::app::sweep {
@@ -27,7 +28,7 @@ struct PointResult {
 struct Progress {
   std::size_t done = 0, total = 0;
   double elapsed_s = 0;
-  std::array<std::size_t, 5> classes{};  // by analysis::Outcome
+  std::array<std::size_t, analysis::kOutcomeCount> classes{};  // by analysis::Outcome
 };
 
 struct RunOptions {
@@ -58,8 +59,5 @@ class Runner {
   std::string base_text_, asset_dir_;
   std::vector<int> metric_axes_;
 };
-
-/// Worker threads for `jobs` (0: every core, at least 1).
-int workerCount(int jobs);
 
 }  // namespace forcelab::app::sweep

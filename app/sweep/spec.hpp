@@ -9,6 +9,7 @@
 //     surface.stiffness: [1.0e3, 1.0e4, 1.0e5]                         # values as written
 //   map: {x: controller.gains.Kfi, y: controller.gains.Kv[2], color: steady_error,
 //         line: {slope: 10, intercept: 0, label: "Kv = m_eff Kfi"}}
+//   classify: expectations      # or metrics (default): classes by the base's expect: block
 //
 // Points are numbered with the last axis varying fastest and the seed fastest of all; a point is
 // a pure function of (spec, index): its scenario is the base with one --set per axis and seed.
@@ -53,6 +54,12 @@ struct Spec {
   std::vector<std::uint64_t> seeds;
   std::vector<Axis> axes;
   MapSpec map;
+  /// `classify: expectations`: points are judged by the base scenario's expectations (a point
+  /// that fails one is `failed_expectation`; results.csv gets a column per expectation, its
+  /// measured value). Default `metrics`: the classes of analysis::classify only.
+  bool by_expectations = false;
+  int classify_line = 0;
+  std::size_t expectations = 0;  // the base scenario's, when by_expectations (set by the caller)
   /// --set KEY=VALUE from the command line: applied to every point before its axes.
   std::vector<Override> fixed;
   /// Points in the whole sweep (every axis value combination times every seed).
