@@ -9,7 +9,7 @@ PACKAGES=(
   libsdl2-dev libimgui-dev libosmesa6-dev libstb-dev
   liburdfdom-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
-  xvfb xauth libgl1-mesa-dri libglx-mesa0
+  xvfb xauth libgl1-mesa-dri libglx-mesa0 python3-junitparser
   munge slurmctld slurmd slurm-client
 )
 missing=()

@@ -34,6 +34,11 @@ trap cleanup EXIT
 run_ctest() { ctest "$@"; }
 run_ctest --test-dir build --output-on-failure -j"$JOBS" --timeout 600
 
+step "Scenarios as tests: forcelab test assets (every shipped scenario's expect: block)"
+# Once, in the Release build: every shipped scenario states what it shows (README, "Scenarios as
+# tests"); the JUnit file stays in the build folder for a CI system to publish.
+build/bin/forcelab test assets --jobs "$JOBS" --junit build/forcelab-test.xml
+
 step "Slurm: a one-node cluster runs a sharded sweep, merged = local"
 scripts/test-slurm.sh build  # skips (exit 0) without root or without munge and Slurm
 

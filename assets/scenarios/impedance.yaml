@@ -22,3 +22,15 @@ input:
   - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}
   - {t: 0.4, axes: [0, 0, 0.05, 0, 0, 0]}
   - {t: 2.5, axes: [0, 0, 0, 0, 0, 0]}
+
+# What the run must show (forcelab test assets): no hybrid switch (impedance control has no force
+# axis), contact at 1.41 s (5 cm: 4 cm at 0.1 m/s, then the creep at 1 cm/s; within 0.05 s,
+# 0.5 mm of creep) without a bounce, and a press where the spring in series with the table puts
+# it, K k_e/(K + k_e) 11 mm = 10 N, within 0.5 N (5 %: the 11 mm is where the creep ends, 0.3 mm
+# of it is 0.27 N; seen 10.02 N).
+expect:
+  - {count: mode_switches, equal: 0}
+  - {metric: first_contact, near: 1.41, tol: 0.05}
+  - {count: contact_losses, max: 0}
+  - {signal: TrueForc, axis: z, stat: mean, last: 0.5, near: 10, tol: 0.5}
+  - {safety_stop: none}

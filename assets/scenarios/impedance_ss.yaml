@@ -22,3 +22,14 @@ input:
   - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}
   - {t: 0.4, axes: [0, 0, 0.05, 0, 0, 0]}
   - {t: 2.17, axes: [0, 0, 0, 0, 0, 0]}
+
+# What the run must show (forcelab test assets): no hybrid switch, contact at 1.43 s (the
+# approach lags the stick more than with `impedance`: within 0.05 s) without a bounce, and a press
+# at the target spring K k_e/(K + k_e) 7.7 mm = 10 N, within 0.6 N (the creep's end at 2.17 s sets
+# the 7.7 mm: 0.4 mm of it is 0.5 N; seen 10.44 N).
+expect:
+  - {count: mode_switches, equal: 0}
+  - {metric: first_contact, near: 1.43, tol: 0.05}
+  - {count: contact_losses, max: 0}
+  - {signal: TrueForc, axis: z, stat: mean, last: 0.5, near: 10, tol: 0.6}
+  - {safety_stop: none}

@@ -21,3 +21,15 @@ input:
   - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}
   - {t: 0.4, axes: [0, 0, 0.05, 0, 0, 0]}
   - {t: 1.7, axes: [0, 0, 0, 0, 0, 0]}
+
+# What the run must show (forcelab test assets): touch-down at 1.41 s (within 0.05 s: 0.5 mm of
+# creep) without a bounce, and a stiff, steady press of about 10 N: the last 0.5 s mean within
+# 1 N (the Cartesian stiffness Lambda_z Ktheta is an estimate at the start pose; seen 9.2 N) and
+# its std dev below 0.2 N (twice the sensor noise; no integral, nothing winds up; seen 0.1 N).
+expect:
+  - {count: mode_switches, equal: 0}
+  - {metric: first_contact, near: 1.41, tol: 0.05}
+  - {count: contact_losses, max: 0}
+  - {signal: TrueForc, axis: z, stat: mean, last: 0.5, near: 10, tol: 1}
+  - {signal: TrueForc, axis: z, stat: std, last: 0.5, max: 0.2}
+  - {safety_stop: none}

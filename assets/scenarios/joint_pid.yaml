@@ -24,3 +24,16 @@ input:
   - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}
   - {t: 0.4, axes: [0, 0, 0.05, 0, 0, 0]}
   - {t: 1.5, axes: [0, 0, 0, 0, 0, 0]}
+
+# What the run must show (forcelab test assets): position control knows nothing of the surface,
+# so the force climbs while the integral winds up: about 4 N after the touch-down (1.35 s), 7 N
+# at 2.5 s and 9.3 N at 4 s. Checked as two windows that cannot both pass unless it climbs: the
+# mean over 2.25-2.75 s in [5.5, 8] N (seen 7.04) and over the last 0.5 s in [8.5, 10] N (seen
+# 9.06; 10 N is the command's 1 mm into 1e4 N/m, never passed); no switch, no loss, no stop.
+expect:
+  - {count: mode_switches, equal: 0}
+  - {metric: first_contact, near: 1.35, tol: 0.05}
+  - {signal: TrueForc, axis: z, stat: mean, from: 2.25, to: 2.75, min: 5.5, max: 8}
+  - {signal: TrueForc, axis: z, stat: mean, last: 0.5, min: 8.5, max: 10}
+  - {count: contact_losses, max: 0}
+  - {safety_stop: none}

@@ -21,3 +21,14 @@ hybrid: {force_axes: [z], to_force: 2.0, from_force: 1.0, switching: bidirection
 input:
   - {t: 0.0, axes: [0, 0.5, 0, 0, 0, 0]}
   - {t: 2.0, axes: [0, 0, 0, 0, 0, 0]}
+
+# What the run must show (forcelab test assets): nothing touches the table; the sphere pushes the
+# tool off its commanded line (x = 0) to -x by more than 1 cm (seen 2.6 cm) while it passes, and
+# it swings back onto the line and to its command's end, within 1 mm of x = 0 and y = 0.2 m over
+# the last 0.5 s (seen 0.1 mm); no stop.
+expect:
+  - {count: contacts, equal: 0}
+  - {signal: MezP, axis: x, stat: min, max: -0.01}
+  - {signal: MezP, axis: x, stat: mean, last: 0.5, near: 0, tol: 0.001}
+  - {signal: MezP, axis: y, stat: mean, last: 0.5, near: 0.2, tol: 0.001}
+  - {safety_stop: none}

@@ -27,3 +27,17 @@ input:
   - {t: 7.8, axes: [0, 0, -0.5789409434716893, 0, 0, 0]}
 events:
   []
+
+# What the run must show (forcelab test assets; a replay against another strategy is held to
+# the same, or drops them with --no-expect): the operator's press at trigger 0.474 commands
+# 9.47 N, held within 0.2 N over 3.5-4.4 s (seen 9.46 N); the step at trigger 0.789 commands
+# 15.79 N, within 0.3 N over 6.5-7.5 s (seen 15.81 N; the larger force rings a little more);
+# the release and lift-off: one contact loss (after 7.5 s), off the table over the last 0.5 s;
+# two mode switches (to force on contact, back on the release); no stop.
+expect:
+  - {signal: TrueForc, axis: z, stat: mean, from: 3.5, to: 4.4, near: 9.47, tol: 0.2}
+  - {signal: TrueForc, axis: z, stat: mean, from: 6.5, to: 7.5, near: 15.79, tol: 0.3}
+  - {count: contact_losses, equal: 1}
+  - {signal: contact, stat: max, last: 0.5, max: 0}
+  - {count: mode_switches, equal: 2}
+  - {safety_stop: none}

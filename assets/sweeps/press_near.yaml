@@ -17,3 +17,15 @@ controller: {type: integral}
 hybrid: {force_axes: [z], to_force: 2.0, from_force: 1.0, switching: bidirectional}
 input:
   - {t: 0.0, axes: [0, 0, 0.1, 0, 0, 0]}
+
+# What the run must show (forcelab test assets). Contact at 0.14 s (the table 2 mm under the
+# tool at 0.02 m/s, after the reader's first 30 Hz step; within 0.03 s); no impact to bounce on
+# (the passive peak v sqrt(k m) is about 7 N), so the force rises to the 10 N command without an
+# impact peak: below 12 N (seen 10.3 N); settled on 10 N within 0.2 N over the last 0.5 s (the
+# 0.1 N noise moves a 0.5 s mean by about 0.01 N); no loss, no stop.
+expect:
+  - {metric: first_contact, near: 0.14, tol: 0.03}
+  - {metric: peak_force, axis: z, max: 12}
+  - {signal: TrueForc, axis: z, stat: mean, last: 0.5, near: 10, tol: 0.2}
+  - {count: contact_losses, max: 0}
+  - {safety_stop: none}

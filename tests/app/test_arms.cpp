@@ -158,28 +158,6 @@ double meanOf(const ft::ScenarioRun& r, const std::string& col, double t0, doubl
 }
 int losses(const ft::ScenarioRun& r) { return r.summary.value("contact_losses", -1); }
 
-// The seven hybrid explicit laws: each comment says contact at 0.51 s (5 cm at 0.1 m/s), one
-// switch to force control, no contact loss, and 10 N in steady state. Checked: contact within
-// 0.02 s of 0.5 s (the tip's 1 cm radius and the sampling), one mode switch, no loss, no stop, and
-// the mean true force over 3-4 s within 0.2 N of 10 N (every one of these laws has zero
-// steady-state error at torque_scale 1, proportional included: its feedforward carries f_c; the
-// 0.1 N sensor noise moves a 1 s mean by about 0.01 N; seen 10.001-10.004 N).
-TEST(PandaScenarios, HybridExplicitLawsApproachAndPressWith10N) {
-  for (const char* type :
-       {"proportional", "integral", "pi", "pd", "pd_filtered", "lowpass2", "impact"}) {
-    const auto r = runShipped(std::string(type) + ".yaml");
-    ASSERT_EQ(r.result.status, 0) << type << ": " << r.result.err;
-    const double t_contact = ft::firstTime(r.log, "contact");
-    const double f = meanOf(r, "TrueForc[2]", 3.0, 4.0);
-    std::printf("[panda %s] contact at %.3f s, %d switch(es), %d loss(es), 3-4 s: %.3f N\n", type,
-                t_contact, r.summary.value("mode_switches", -1), losses(r), f);
-    EXPECT_NEAR(t_contact, 0.5, 0.02) << type;
-    EXPECT_EQ(r.summary.value("mode_switches", -1), 1) << type;
-    EXPECT_EQ(losses(r), 0) << type;
-    EXPECT_NEAR(f, 10.0, 0.2) << type;
-  }
-}
-
 // impedance and impedance_ss: the comments say contact at 1.4 s without a bounce and a press where
 // the impedance spring in series with the table puts it: K k_e/(K + k_e) times how far the
 // command went past the table top (11 mm with K = 1000, 7.7 mm with K = 1500: 10 N). Checked: no
@@ -206,41 +184,9 @@ TEST(PandaScenarios, ImpedanceLawsPressWhereTheirSpringPutsThem) {
   }
 }
 
-// joint_pid: touch-down near 1.37 s with a bounce, then the force climbs slowly while the
-// integral winds up (about 3.5 N at 3 s, 6.7 N at 6 s) towards 10 N. Checked: contact within
-// 0.05 s of 1.37 s, the force at 3 s (0.5 s mean) between 2 and 5 N, at 6 s between 5 and 10 N
-// and above the 3 s value by at least 1.5 N (still climbing), never above 12 N.
-// joint_computed_torque: touch-down at 1.41 s without a bounce, about 10 N, no integral: checked
-// no loss, contact within 0.05 s of 1.41 s, 3-4 s mean within 1 N of 10 N and a std dev below
-// 0.2 N (a stiff, steady press).
-TEST(PandaScenarios, JointSpaceLawsFollowTheResolvedCommand) {
-  {
-    const auto r = runShipped("joint_pid.yaml");
-    ASSERT_EQ(r.result.status, 0) << r.result.err;
-    const double t_contact = ft::firstTime(r.log, "contact");
-    const double f3 = meanOf(r, "TrueForc[2]", 2.75, 3.25), f6 = meanOf(r, "TrueForc[2]", 5.5, 6.0);
-    std::printf("[panda joint_pid] contact at %.3f s, 3 s: %.2f N, 6 s: %.2f N, max %.1f N\n",
-                t_contact, f3, f6, r.summary.value("max_force", 0.0));
-    EXPECT_NEAR(t_contact, 1.37, 0.05);
-    EXPECT_GT(f3, 2.0);
-    EXPECT_LT(f3, 5.0);
-    EXPECT_GT(f6, 5.0);
-    EXPECT_LT(f6, 10.0);
-    EXPECT_GT(f6, f3 + 1.5);
-    EXPECT_LT(r.summary.value("max_force", 99.0), 12.0);
-  }
-  {
-    const auto r = runShipped("joint_computed_torque.yaml");
-    ASSERT_EQ(r.result.status, 0) << r.result.err;
-    const auto w = ft::window(r.log, "TrueForc[2]", 3.0, 4.0);
-    std::printf("[panda joint_computed_torque] contact at %.3f s, 3-4 s: %.3f N (std %.3f)\n",
-                ft::firstTime(r.log, "contact"), ft::mean(w), ft::stddev(w));
-    EXPECT_EQ(losses(r), 0);
-    EXPECT_NEAR(ft::firstTime(r.log, "contact"), 1.41, 0.05);
-    EXPECT_NEAR(ft::mean(w), 10.0, 1.0);
-    EXPECT_LT(ft::stddev(w), 0.2);
-  }
-}
+// The seven hybrid explicit laws and the two joint-space laws are checked by their scenarios'
+// own expect: blocks (forcelab test assets); the two below need quantities derived from several
+// columns (the spring's force K (RefP - MezP), the distance from the sphere).
 
 // cartesian_pd: contact at 0.51 s and a steady press of Kp k_e/(Kp + k_e) times the commanded
 // penetration (RefP_z: the task frame's origin is the table top). Checked within 3% + 0.1 N, no

@@ -366,24 +366,4 @@ TEST(FilterPole, ALiveGainOfLowpass2) {
 }
 
 // The shipped lowpass2 scenario with the filter pole's new default (filters.force_cutoff = 10
-// rad/s, was 15): stable and settled. Contact at 0.5 s; the closed loop's slow poles at
-// -4.6 +- 6.5j /s (10 kg, 1e4 N/m, Kv 200, Kfp 60, a 10: overshoot about 10%, settled to 2% in
-// 0.9 s); checked: the mean true force over the last 0.5 s within 2% of 10 N, its std dev there
-// below 0.3 N (noise wander), no contact loss, no safety stop.
-TEST(FilterPole, ShippedLowpass2ScenarioSettles) {
-  ft::TempDir dir("forcelab-lp2");
-  const std::string sc = ft::sourceDir() + "/assets/scenarios/lowpass2.yaml";
-  const auto res =
-      ft::runForcelab("--headless --scenario '" + sc + "' --out '" + dir.file("o") + "'");
-  ASSERT_EQ(res.status, 0) << res.err;
-  const ft::Log log = ft::readLog(dir.file("o/log.csv"));
-  const auto summary = ft::readSummary(dir.file("o/summary.json"));
-  const auto w = ft::window(log, "TrueForc[2]", 3.5, 4.0);
-  std::printf(
-      "[lowpass2] shipped scenario: true force %.3f N (std %.3f) over 3.5-4 s, peak %.2f N\n",
-      ft::mean(w), ft::stddev(w), ft::maxOf(ft::window(log, "TrueForc[2]", 0, 4)));
-  EXPECT_NEAR(ft::mean(w), 10.0, 0.2);
-  EXPECT_LT(ft::stddev(w), 0.3);
-  EXPECT_EQ(summary.value("contact_losses", -1), 0);
-  EXPECT_TRUE(summary["safety_stop"].is_null());
-}
+// rad/s, was 15) settles: its own expect: block says so (forcelab test assets).

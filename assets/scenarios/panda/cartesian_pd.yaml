@@ -13,3 +13,13 @@ controller: {type: cartesian_pd}
 input:
   - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}    # 0.1 m/s down
   - {t: 0.55, axes: [0, 0, 0, 0, 0, 0]}     # stop: the commanded point is past the table top
+
+# What the run must show (forcelab test assets): contact at 0.51 s (within 0.02 s) and a steady
+# press of 8.7 N over 3-4 s: Kp k_e/(Kp + k_e) = 1304 N/m times the commanded 6.7 mm (RefP z),
+# within 0.36 N (3 % + 0.1 N, the offset read through 16-bit resolvers; seen 8.73 N); no loss, no
+# stop. (tests/app/test_arms.cpp checks the force against the penetration itself.)
+expect:
+  - {metric: first_contact, near: 0.5, tol: 0.02}
+  - {count: contact_losses, max: 0}
+  - {signal: TrueForc, axis: z, stat: mean, from: 3, to: 4, near: 8.7, tol: 0.36}
+  - {safety_stop: none}

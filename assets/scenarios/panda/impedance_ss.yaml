@@ -15,3 +15,15 @@ input:
   - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}
   - {t: 0.4, axes: [0, 0, 0.05, 0, 0, 0]}
   - {t: 2.14, axes: [0, 0, 0, 0, 0, 0]}
+
+# What the run must show (forcelab test assets): contact at 1.4 s (the creep at 1 cm/s: within
+# 0.05 s, 0.5 mm) without a bounce, and a press where the impedance spring in series with the
+# table puts it: 10 N over 3-4 s within 0.5 N (the spring's force K (RefP - MezP) is read through
+# 16-bit resolvers and the creep's end sets the depth; seen 10.04-10.08 N); no switch, no stop.
+# (tests/app/test_arms.cpp checks the force against K (RefP_z - MezP_z) itself.)
+expect:
+  - {metric: first_contact, near: 1.4, tol: 0.05}
+  - {count: contact_losses, max: 0}
+  - {count: mode_switches, equal: 0}
+  - {signal: TrueForc, axis: z, stat: mean, from: 3, to: 4, near: 10, tol: 0.5}
+  - {safety_stop: none}

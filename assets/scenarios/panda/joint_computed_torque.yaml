@@ -16,3 +16,14 @@ input:
   - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}
   - {t: 0.4, axes: [0, 0, 0.05, 0, 0, 0]}
   - {t: 2.0, axes: [0, 0, 0, 0, 0, 0]}
+
+# What the run must show (forcelab test assets; these were PandaScenarios' checks): touch-down at
+# 1.41 s (within 0.05 s) without a bounce and a stiff, steady press of about 10 N: the 3-4 s mean
+# within 1 N (the joint gains' stiffness at the tool in series with the table; seen 10.12 N) and
+# its std dev below 0.2 N (twice the sensor noise; seen 0.045 N); no stop.
+expect:
+  - {metric: first_contact, near: 1.41, tol: 0.05}
+  - {count: contact_losses, max: 0}
+  - {signal: TrueForc, axis: z, stat: mean, from: 3, to: 4, near: 10, tol: 1}
+  - {signal: TrueForc, axis: z, stat: std, from: 3, to: 4, max: 0.2}
+  - {safety_stop: none}

@@ -19,3 +19,15 @@ input:
   - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}
   - {t: 0.4, axes: [0, 0, 0.05, 0, 0, 0]}
   - {t: 1.5, axes: [0, 0, 0, 0, 0, 0]}
+
+# What the run must show (forcelab test assets; these were PandaScenarios' checks): touch-down
+# near 1.37 s (within 0.05 s), then the force climbs slowly while the integral winds up, about
+# 3.5 N at 3 s and 6.7 N at 6 s, towards 10 N and never past 12 N. Two windows that cannot both
+# pass unless it climbs by at least 1.5 N: the mean over 2.75-3.25 s in [2, 4.5] N (seen 3.48)
+# and over 5.5-6 s in [6, 10] N (seen 6.50).
+expect:
+  - {metric: first_contact, near: 1.37, tol: 0.05}
+  - {signal: TrueForc, axis: z, stat: mean, from: 2.75, to: 3.25, min: 2, max: 4.5}
+  - {signal: TrueForc, axis: z, stat: mean, from: 5.5, to: 6, min: 6, max: 10}
+  - {signal: TrueForc, axis: z, stat: max, max: 12}
+  - {safety_stop: none}

@@ -12,3 +12,16 @@ controller: {type: pd}
 hybrid: {force_axes: [z], to_force: 2.0, from_force: 1.0, switching: bidirectional}
 input:
   - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}    # 0.1 m/s down in free space, 10 N once in contact
+
+# What the run must show (forcelab test assets; these were PandaScenarios' checks): contact at
+# 0.51 s (5 cm at 0.1 m/s, the tip's 1 cm radius and the sampling: within 0.02 s), one switch to
+# force control, no contact loss, no stop, and 10 N in steady state: the mean true force over
+# 3-4 s within 0.2 N (every one of these laws has zero steady-state error at torque_scale 1,
+# proportional included: its feedforward carries f_c; the 0.1 N noise moves a 1 s mean by about
+# 0.01 N; seen 9.998-10.007 N).
+expect:
+  - {metric: first_contact, near: 0.5, tol: 0.02}
+  - {count: mode_switches, equal: 1}
+  - {count: contact_losses, max: 0}
+  - {signal: TrueForc, axis: z, stat: mean, from: 3, to: 4, near: 10, tol: 0.2}
+  - {safety_stop: none}

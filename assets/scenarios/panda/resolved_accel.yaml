@@ -17,3 +17,13 @@ controller: {type: resolved_accel, gains: {obstacle: [0.01, 0.1, -0.05, 0.02]}}
 input:
   - {t: 0.0, axes: [0, 0.5, 0, 0, 0, 0]}
   - {t: 2.0, axes: [0, 0, 0, 0, 0, 0]}
+
+# What the run must show (forcelab test assets): nothing touches the table; the sphere pushes the
+# tool more than 5 mm off its commanded line (x = 0) to -x while it passes (seen 25.6 mm), and
+# it ends back on the line, within 2 mm of x = 0 over the last 0.5 s (seen 0.0 mm); no stop.
+# (tests/app/test_arms.cpp checks its distance from the sphere.)
+expect:
+  - {count: contacts, equal: 0}
+  - {signal: MezP, axis: x, stat: min, max: -0.005}
+  - {signal: MezP, axis: x, stat: mean, last: 0.5, near: 0, tol: 0.002}
+  - {safety_stop: none}
