@@ -52,16 +52,6 @@ double value(const RunSignals& s, const Expectation& e, std::size_t j) {
   return std::nan("");
 }
 
-std::string ordinal(int i) {
-  const int n = i + 1;
-  const char* suffix = (n % 100 >= 11 && n % 100 <= 13) ? "th"
-                       : n % 10 == 1                    ? "st"
-                       : n % 10 == 2                    ? "nd"
-                       : n % 10 == 3                    ? "rd"
-                                                        : "th";
-  return std::to_string(n) + suffix;
-}
-
 /// The window of `e` on this run: [a, b] in s, or why there is none yet (pending) or at all.
 struct Window {
   double a = 0, b = 0;
@@ -107,15 +97,19 @@ Window windowOf(const Expectation& e, const RunSignals& s, bool complete) {
   return w;
 }
 
+/// The result of a check whose window is not there (yet, or at all).
+ExpectResult unjudged(const Window& w) {
+  ExpectResult r;
+  r.state = w.final_problem ? ExpectState::kFail : ExpectState::kPending;
+  r.measured_text = "none";
+  r.why = w.problem;
+  return r;
+}
+
 ExpectResult judgeSignal(const Expectation& e, const RunSignals& s, bool complete) {
   ExpectResult r;
   const Window w = windowOf(e, s, complete);
-  if (!w.problem.empty()) {
-    r.state = w.final_problem ? ExpectState::kFail : ExpectState::kPending;
-    r.measured_text = "none";
-    r.why = w.problem;
-    return r;
-  }
+  if (!w.problem.empty()) return unjudged(w);
   double sum = 0, sq = 0, lo = INFINITY, hi = -INFINITY, last = 0;
   std::size_t n = 0;
   const auto first = std::lower_bound(s.t.begin(), s.t.end(), w.a - 1e-9) - s.t.begin();
@@ -224,12 +218,7 @@ ExpectResult judgeCount(const Expectation& e, const RunSignals& s, bool complete
 ExpectResult judgeStop(const Expectation& e, const RunSignals& s, bool complete) {
   ExpectResult r;
   const Window w = windowOf(e, s, complete);
-  if (!w.problem.empty()) {
-    r.state = w.final_problem ? ExpectState::kFail : ExpectState::kPending;
-    r.measured_text = "none";
-    r.why = w.problem;
-    return r;
-  }
+  if (!w.problem.empty()) return unjudged(w);
   const RunSignals::Stop* in = nullptr;
   const RunSignals::Stop* match = nullptr;
   for (const auto& st : s.stops) {

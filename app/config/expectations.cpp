@@ -14,6 +14,16 @@ namespace forcelab::app {
 
 Override dropExpectations() { return Override{"--no-expect", "expect", ""}; }
 
+std::string ordinal(int i) {
+  const int n = i + 1;
+  const char* suffix = (n % 100 >= 11 && n % 100 <= 13) ? "th"
+                       : n % 10 == 1                    ? "st"
+                       : n % 10 == 2                    ? "nd"
+                       : n % 10 == 3                    ? "rd"
+                                                        : "th";
+  return std::to_string(n) + suffix;
+}
+
 std::string_view statName(ExpectStat s) { return kExpectStatNames[static_cast<std::size_t>(s)]; }
 
 std::string_view eventName(ExpectEvent e) {
@@ -55,16 +65,6 @@ std::string reasonList() {
   for (int r = 1; r < control::kSafetyReasons; ++r)
     s += ", " + std::string(control::safetyReasonName(static_cast<control::SafetyReason>(r)));
   return s;
-}
-
-std::string ordinal(int i) {
-  const int n = i + 1;
-  const char* suffix = (n % 100 >= 11 && n % 100 <= 13) ? "th"
-                       : n % 10 == 1                    ? "st"
-                       : n % 10 == 2                    ? "nd"
-                       : n % 10 == 3                    ? "rd"
-                                                        : "th";
-  return std::to_string(n) + suffix;
 }
 
 /// A window bound: a number, `end` or `end-X` (X >= 0).
@@ -342,7 +342,9 @@ struct EntryParser {
     std::string what;
     switch (e.kind) {
       case ExpectKind::kMetric:
-        what = e.metric + " " + axis_name;
+        what = e.metric == "contact_losses" || e.metric == "first_contact"
+                   ? e.metric
+                   : e.metric + " " + axis_name;
         break;
       case ExpectKind::kSignal: {
         const ExpectColumn& c = kExpectColumns[static_cast<std::size_t>(e.column)];
@@ -404,6 +406,11 @@ struct EntryParser {
                  "a map with one of metric, signal, count or safety_stop (README \"Scenarios as "
                  "tests\")");
     kindOf(entry);
+    {
+      YAML::Emitter out;
+      out << YAML::Flow << entry.node;
+      e.source = out.c_str();
+    }
     forEach(entry, allowed(), [&](const std::string& k, const Val& v) {
       if (k == "metric")
         metric(v);
@@ -441,7 +448,15 @@ struct EntryParser {
         equal_v = v;
     });
     if (e.kind == ExpectKind::kMetric) {
-      e.axis = forceAxisOf(axis_v ? &*axis_v : nullptr);
+      // contact_losses and first_contact are the run's (the same on every axis): no axis needed.
+      const bool run_level = e.metric == "contact_losses" || e.metric == "first_contact";
+      if (run_level && !axis_v) {
+        e.axis = 2;
+        for (int a = control::kAxes - 1; a >= 0; --a)
+          if (s.hybrid.force_axes[static_cast<std::size_t>(a)]) e.axis = a;
+      } else {
+        e.axis = forceAxisOf(axis_v ? &*axis_v : nullptr);
+      }
       if (e.axis >= 3 && (e.unit == "N")) e.unit = "N m";
     } else if (e.kind == ExpectKind::kSignal) {
       const ExpectColumn& c = kExpectColumns[static_cast<std::size_t>(e.column)];

@@ -73,8 +73,8 @@ enum class ColumnShape : std::uint8_t { kAxis, kJoint, kScalar };
 struct ExpectColumn {
   std::string_view name;
   ColumnShape shape;
-  std::string_view unit;  // of the translational axes (the rotational ones: see kRotUnit)
-  std::string_view rot_unit;
+  std::string_view unit;      // on the translational axes (and joints)
+  std::string_view rot_unit;  // on the rotational axes
 };
 inline constexpr std::array<ExpectColumn, 11> kExpectColumns = {{
     {"RefForc", ColumnShape::kAxis, "N", "N m"},
@@ -130,8 +130,9 @@ struct ExpectTime {
 };
 
 struct Expectation {
-  int line = 0;      // of the entry in the scenario file
-  std::string text;  // the entry in words ("mean TrueForc z over the last 0.5 s: 10 +- 0.2 N")
+  int line = 0;        // of the entry in the scenario file
+  std::string text;    // the entry in words ("mean TrueForc z over the last 0.5 s = 10 +- 0.2 N")
+  std::string source;  // the entry as YAML in flow style, as written (a writer can copy it)
   ExpectKind kind = ExpectKind::kMetric;
   // kMetric: one of analysis::kAxisMetricNames; kCount: the event counted.
   std::string metric;
@@ -172,6 +173,9 @@ std::vector<Expectation> parseExpectations(const cfg::Val& list, const Scenario&
 /// The override that drops a scenario's expectations before it is read (as `--set expect=`):
 /// `--no-expect`, and a sweep's points when the sweep does not classify by them.
 Override dropExpectations();
+
+/// "1st", "2nd", ... for an event index i (0-based).
+std::string ordinal(int i);
 
 /// The name of a statistic or an event.
 std::string_view statName(ExpectStat s);

@@ -286,6 +286,8 @@ int runSweep(int argc, char** argv) {
   ScenarioError se;
   ParseOptions fixed;
   fixed.overrides = sets;
+  // The points read their expectations only when the sweep classifies by them (Runner::run).
+  if (!spec->by_expectations) fixed.overrides.push_back(dropExpectations());
   auto base = parseScenarioText(*base_text, spec->scenario_path, FORCELAB_ASSET_DIR, se, fixed);
   if (!base) return invalid(se.str());
   if (spec->by_expectations && base->expect.empty()) {

@@ -87,7 +87,8 @@ std::string notATest(const std::string& path) {
   for (auto it = root->begin(); it != root->end(); ++it) {
     if (!it->first.IsScalar()) return "not a scenario: a key that is not a name";
     const std::string k = it->first.Scalar();
-    if (k == "expect") expect = true;
+    if (k == "expect")
+      expect = !it->second.IsNull() && !(it->second.IsSequence() && it->second.size() == 0);
     if (!scenarioTopKeys().count(k)) return "not a scenario: key '" + cfg::shorten(k) + "'";
   }
   return expect ? "" : "no expectations";
@@ -199,7 +200,9 @@ std::string junitXml(const std::vector<Result>& results, const std::string& summ
 /// leading "/" or "../" dropped).
 std::string keptDir(const std::string& out, const std::string& path) {
   fs::path rel;
-  for (const auto& part : fs::path(path).replace_extension()) {
+  fs::path p(path);
+  p.replace_extension();
+  for (const auto& part : p) {
     const std::string s = part.string();
     if (s == "/" || s == ".." || s == "." || s.empty()) continue;
     rel /= part;

@@ -118,13 +118,15 @@ TEST(ExpectRun, MetExpectationsEndTheLineAndSetWorksOnThem) {
             "forcelab: --set expect[0].tol=-1: key 'expect[0].tol': found -1; allowed a number "
             ">= 0\n");
   EXPECT_FALSE(fs::exists(d.file("b")));
-  // Another strategy held to the same expectations: impedance control never force-controls z.
+  // Another strategy held to the same expectations: impedance control never force-controls z
+  // (and the held deflection keeps driving its reference into the table until the measured force
+  // stops it: a stop nothing expects, so the exit status is 3, the contract's, not 4).
   ft::writeText(d.file("m.yaml"), press(2.0,
                                         "  - {metric: steady_error, axis: z, near: 0, "
                                         "tol: 0.5}\n"));
   const auto imp =
       ft::runForcelab(run(d.file("m.yaml"), d.file("i"), "--set controller.type=impedance"));
-  EXPECT_EQ(imp.status, 4) << imp.err;
+  EXPECT_EQ(imp.status, 3) << imp.err;
   EXPECT_NE(imp.out.find("measured none (z was never force controlled)"), std::string::npos)
       << imp.out;
 }
@@ -307,7 +309,7 @@ std::string onTerminal(const std::vector<std::string>& args) {
 
 // The progress line: on a terminal it stays current ("\r" and erased at the end); into a pipe or
 // a file, none. Both for `forcelab test` and for a long headless run (first drawn after 1 s of
-// wall time: a 60 s press runs 2-3 s here).
+// wall time: a 45 s press runs about 1.5 s at the default press's 30x real time).
 TEST(ExpectTest, ProgressOnATerminalOnlyNeverIntoAPipeOrAFile) {
   ft::TempDir d;
   fs::create_directories(d.path / "suite");
@@ -323,7 +325,7 @@ TEST(ExpectTest, ProgressOnATerminalOnlyNeverIntoAPipeOrAFile) {
   EXPECT_EQ(piped.out.find('\r'), std::string::npos) << piped.out;
   EXPECT_EQ(piped.err.find("running"), std::string::npos) << piped.err;
 
-  ft::writeText(d.file("long.yaml"), press(60.0, "  - {count: contact_losses, max: 0}\n"));
+  ft::writeText(d.file("long.yaml"), press(45.0, "  - {count: contact_losses, max: 0}\n"));
   const std::string run_tty =
       onTerminal({"--headless", "--scenario", d.file("long.yaml"), "--out", d.file("lo")});
   EXPECT_NE(run_tty.find(" s simulated, "), std::string::npos) << run_tty;
