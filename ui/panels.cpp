@@ -783,6 +783,7 @@ void drawPanels(UiModel& m, const FrameLayout& l, UiRequests& req) {
     if (header("Compare")) comparePanel(m, req);
     if (header("Timing")) timingPanel(m);
     if (header("Input")) inputPanel(m, req);
+    if (header("Expectations")) expectPanel(m.expect);
     if (m.left_scroll >= 0) {
       ImGui::SetScrollY(m.left_scroll);
       m.left_scroll = -1;

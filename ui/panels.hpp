@@ -15,6 +15,7 @@
 #include "control/model/types.hpp"
 #include "control/strategies/params.hpp"
 #include "ui/charts.hpp"
+#include "ui/expect_panel.hpp"
 #include "ui/plot.hpp"
 #include "ui/snapshot.hpp"
 
@@ -190,6 +191,8 @@ struct UiModel {
   InputStatus input;
   // run
   RunStatus run;
+  // the scenario's expectations, judged live (ui/expect_panel.hpp)
+  ExpectPanelModel expect;
 
   // ---- UI-side state (owned by the panels) ----
   int plot_axis = 2;  // task axis shown in the plots (z: the force axis)

@@ -57,17 +57,18 @@ void RunSignals::push(const LogRow& r, std::string_view controller, std::string_
     controllers.emplace_back(controller);
 }
 
-RunSignals signalsOf(const RunLog& log, std::size_t max_rows, bool all_signals, double t_end) {
+namespace {
+
+RunSignals copyRows(const RunLog& log, std::uint64_t first, std::uint64_t last, bool all_signals,
+                    double t_end, double t_shift) {
   RunSignals s;
   s.all_signals = all_signals;
-  const std::uint64_t w = log.written();
-  std::uint64_t first = log.first();
-  if (w - first > max_rows) first = w - max_rows;
-  s.reserve(static_cast<std::size_t>(w - first));
+  s.reserve(static_cast<std::size_t>(last > first ? last - first : 0));
   LogRow r;
-  for (std::uint64_t i = first; i < w; ++i) {
+  for (std::uint64_t i = first; i < last; ++i) {
     if (!log.read(i, r)) continue;
     if (r.t > t_end) break;
+    r.t -= t_shift;
     const std::string_view c = r.controller < log.controller_names.size()
                                    ? std::string_view(log.controller_names[r.controller])
                                    : std::string_view();
@@ -77,6 +78,22 @@ RunSignals signalsOf(const RunLog& log, std::size_t max_rows, bool all_signals, 
     s.push(r, c, safety);
   }
   return s;
+}
+
+}  // namespace
+
+RunSignals signalsOf(const RunLog& log, std::size_t max_rows, bool all_signals, double t_end) {
+  const std::uint64_t w = log.written();
+  std::uint64_t first = log.first();
+  if (w - first > max_rows) first = w - max_rows;
+  return copyRows(log, first, w, all_signals, t_end, 0.0);
+}
+
+RunSignals signalsBetween(const RunLog& log, std::uint64_t from, std::uint64_t to, bool all_signals,
+                          double t_shift) {
+  const std::uint64_t w = log.written();
+  return copyRows(log, std::max(from, log.first()), std::min(to, w), all_signals,
+                  std::numeric_limits<double>::infinity(), t_shift);
 }
 
 const AxisMetrics* RunMetrics::axis(int i) const {

@@ -88,6 +88,11 @@ struct RunSignals {
 RunSignals signalsOf(const RunLog& log, std::size_t max_rows = SIZE_MAX, bool all_signals = false,
                      double t_end = std::numeric_limits<double>::infinity());
 
+/// The rows of absolute indices [from, to) the ring still holds (any thread), their times shifted
+/// by -t_shift (a played script judged from its own start).
+RunSignals signalsBetween(const RunLog& log, std::uint64_t from, std::uint64_t to, bool all_signals,
+                          double t_shift);
+
 struct AxisMetrics {
   int axis = 2;  // task axis index (x y z rx ry rz)
   double peak_force = 0;

@@ -18,6 +18,7 @@
 #include "app/analysis/log_reader.hpp"
 #include "app/analysis/metrics.hpp"
 #include "app/front/background_job.hpp"
+#include "app/front/expect_live.hpp"
 #include "app/front/figures.hpp"
 #include "app/front/headless.hpp"
 #include "app/front/reference.hpp"
@@ -268,6 +269,8 @@ int runDesktop(const Scenario& first, const Options& o) {
   }
   ui::UiModel model;
   model.strategies = ui::strategyEntries();
+  LiveExpectations live_expect;  // the Expectations panel, judged on a job thread
+  live_expect.reset(run.sim->scenario());
   for (const auto& r : describeAxes(dev.mapping()))
     model.input.axes.push_back({r.what, r.source, r.scale});
   for (const auto& r : describeActions(dev.mapping()))
@@ -423,6 +426,8 @@ int runDesktop(const Scenario& first, const Options& o) {
       }
       model.metrics_note = note;
     }
+    live_expect.update(run.session->sim().log(), frame.t, frame.script_playing);
+    model.expect = live_expect.panel();
     if (!message.empty()) model.run.message = message;
 
     // Rumble: the measured contact force, renewed every 100 ms while it lasts, off at lift-off
@@ -572,7 +577,8 @@ int runDesktop(const Scenario& first, const Options& o) {
         what = "before the replay";
         message = "replaying " + source + " with " + *req.replay_with;
       }
-      exporter.wait();  // the export reads the old session's log
+      exporter.wait();     // the export reads the old session's log
+      live_expect.wait();  // so does the expectations' judgement
       keepPrevious(what);
       run.session->stop();
       Loaded fresh;
@@ -583,6 +589,7 @@ int runDesktop(const Scenario& first, const Options& o) {
         continue;
       }
       run = std::move(fresh);
+      live_expect.reset(run.sim->scenario());
       model.history.clear();
       model.marks.clear();
       timing.clear();
@@ -600,6 +607,7 @@ int runDesktop(const Scenario& first, const Options& o) {
   // handler stays installed: a Ctrl-C during the write lets it finish.
   exporter.wait();
   metrics_job.wait();
+  live_expect.wait();
   dev.rumble(0, 0);
   run.session->stop();
   run.session->collectRetired();
@@ -639,7 +647,10 @@ int runDesktop(const Scenario& first, const Options& o) {
     ss.ui_fps = timing.fps();
     win.windowSize(ss.window_w, ss.window_h);
     win.displayBounds(ss.display_w, ss.display_h);
-    if (!writeRunOutputs(run.session->sim(), o.out, err, false, &ss)) {
+    // The expectations as the panel showed them last (pending ones: the run had not ended).
+    const ExpectReport report{run.sim->scenario().expect.empty() ? nullptr : &live_expect.results(),
+                              0.0};
+    if (!writeRunOutputs(run.session->sim(), o.out, err, false, &ss, report)) {
       sayError(err);
       status = 1;
     }
