@@ -93,6 +93,7 @@ int writeWhole(const sweep::Spec& spec, const std::string& sweep_json, const std
 /// The terminal's progress line.
 struct ProgressPrinter {
   bool tty = ::isatty(2) != 0;
+  bool by_expectations = false;  // the spec classifies by expectations: their class is shown
   double last_print = -1e9;
   std::size_t width = 0;
   void operator()(const sweep::Progress& p) {
@@ -111,6 +112,7 @@ struct ProgressPrinter {
     std::string line = head;
     line += ";";
     for (an::Outcome o : an::kOutcomes) {
+      if (o == an::Outcome::kFailedExpectation && !by_expectations) continue;
       line += ' ';
       line += an::outcomeName(o);
       line += ' ';
@@ -352,6 +354,7 @@ int runSweep(int argc, char** argv) {
     if (ec) return invalid("--keep-logs: cannot create " + ro.logs_dir + ": " + ec.message());
   }
   ProgressPrinter printer;
+  printer.by_expectations = spec->by_expectations;
   ro.progress = [&printer](const sweep::Progress& p) { printer(p); };
   const sweep::Runner runner(*spec, *base_text, FORCELAB_ASSET_DIR, metric_axes);
   std::vector<sweep::PointResult> results;

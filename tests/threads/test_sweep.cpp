@@ -149,11 +149,12 @@ TEST_F(SweepFixture, ShardsMergeIntoTheWholeRunByteForByte) {
 
 TEST_F(SweepFixture, APointIsTheHeadlessRunOfItsOverrides) {
   ASSERT_EQ(sweep("s", "--jobs 2 --keep-logs").status, 0);
-  // Row 6 is Kfi 20, Kv 400 (the last axis varies fastest).
+  // Row 6 is Kfi 20, Kv 400 (the last axis varies fastest). The sweep does not classify by
+  // expectations, so its points run without them (--no-expect): the file's are about 4 s.
   const auto h = ft::runForcelab("--headless --scenario '" + ft::assetDir() +
                                  "/scenarios/default.yaml' --out '" + dir.file("h") +
                                  "' --set duration=2 --set controller.gains.Kfi=20 --set "
-                                 "'controller.gains.Kv[2]=400' --set seed=1");
+                                 "'controller.gains.Kv[2]=400' --set seed=1 --no-expect");
   ASSERT_EQ(h.status, 0) << h.err;
   EXPECT_EQ(text("h/log.csv"), text("s/logs/6.csv"));
   // ... and the cell API gives back that point's scenario.
