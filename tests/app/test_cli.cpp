@@ -180,8 +180,9 @@ TEST(Headless, ProgramNeverDiesOfASignalOnGarbage) {
 namespace {
 TEST(Headless, EveryShippedScenarioRuns) {
   // Users learn from these files: each must parse and run. The one that shows the paper's gains
-  // failing on our arm ends in a safety stop (exit 3) by design; all others press on a surface
-  // (or, resolved_accel, move past an obstacle) and finish cleanly.
+  // failing on our arm ends in a safety stop by design, which its expectations ask for (so exit
+  // 0, not 3); all others press on a surface (or, resolved_accel, move past an obstacle) and
+  // finish cleanly, meeting their expectations.
   int n = 0;
   for (const auto& e : fs::directory_iterator(ft::assetDir() + "/scenarios")) {
     if (e.path().extension() != ".yaml") continue;
@@ -190,7 +191,7 @@ TEST(Headless, EveryShippedScenarioRuns) {
     auto r = ft::runForcelab("--headless --scenario '" + e.path().string() + "' --out '" +
                              d.file("out") + "'");
     const bool fails_by_design = e.path().filename() == "paper_gains_integral.yaml";
-    EXPECT_EQ(r.status, fails_by_design ? 3 : 0) << e.path() << ": " << r.err;
+    EXPECT_EQ(r.status, 0) << e.path() << ": " << r.err;
     const auto s = ft::readSummary(d.file("out/summary.json"));
     ASSERT_FALSE(s.is_discarded()) << e.path();
     if (fails_by_design) {
@@ -324,11 +325,13 @@ TEST(Headless, PrintsOneSummaryLineUnlessQuiet) {
   const auto s = ft::readSummary(d.file("out/summary.json"));
   const auto log = ft::readLog(d.file("out/log.csv"));
   // integral: 4.000 s simulated in 0.081 s wall (49.4x real time); final force z 9.84 N against
-  // reference 10.00 N; 1 mode switch, 0 contact losses; no safety stop; wrote D/log.csv and ...
+  // reference 10.00 N; 1 mode switch, 0 contact losses; no safety stop; wrote D/log.csv and
+  // D/summary.json; 6/6 expectations met (default.yaml's expect: block)
   const std::regex line(
       R"(^integral: 4\.000 s simulated in ([0-9.]+) s wall \(([0-9.e+]+)x real time\); final )"
       R"(force z (-?[0-9.]+) N against reference (-?[0-9.]+) N; 1 mode switch, 0 contact )"
-      R"(losses; no safety stop; wrote (.+)/log\.csv and (.+)/summary\.json\n$)");
+      R"(losses; no safety stop; wrote (.+)/log\.csv and (.+)/summary\.json; 6/6 expectations )"
+      R"(met\n$)");
   std::smatch m;
   ASSERT_TRUE(std::regex_match(r.out, m, line)) << r.out;
   // The figures are the run's: the same as summary.json and the log's last row (two decimals).

@@ -26,7 +26,7 @@ struct ThreeRuns {
       const std::string out = dir.file("press" + std::to_string(f));
       const auto r = ft::runForcelab(
           "--headless --scenario '" + ft::assetDir() + "/scenarios/default.yaml' --out '" + out +
-          "' --set duration=2.5 --set teleop.max_force=" + std::to_string(f));
+          "' --set duration=2.5 --set teleop.max_force=" + std::to_string(f) + " --no-expect");
       EXPECT_EQ(r.status, 0) << r.err;
       runs.push_back(out);
     }

@@ -66,8 +66,8 @@ TEST(Outputs, FileSizeLimitFailsTheRunAndLeavesTheFolderAsItWas) {
             0);
   const std::string old_log = ft::readText(out + "/log.csv"),
                     old_summary = ft::readText(out + "/summary.json");
-  ASSERT_GT(old_log.size(), 100000u);  // about 600 KB
-  ASSERT_LT(old_summary.size(), 1000u);
+  ASSERT_GT(old_log.size(), 100000u);    // about 600 KB
+  ASSERT_LT(old_summary.size(), 4000u);  // about 1.9 KB with default.yaml's six expectations
   // Another seed, so a successful write would change the bytes.
   ft::writeText(d.file("seed2.yaml"), ft::scenarioText("seed: 2\ninput:\n  - {t: 0.0, axes: [0, "
                                                        "0, 0.5, 0, 0, 0]}\n"));

@@ -448,6 +448,19 @@ std::pair<std::string, std::string> settingOf(const std::string& key, const std:
   if (key == "events[i].thresholds")
     return {"events:\n  - {t: 0, thresholds: [" + v + ", 0]}\n", "events[0].thresholds[0]"};
   if (key == "arm.q0") return {"arm: {q0: " + six + "}\n", "arm.q0[0]"};
+  if (key.rfind("expect[i].", 0) == 0) {
+    // One entry of the kind that takes the field (app/config/expectations.hpp), valid but for it.
+    const std::string f = key.substr(10);
+    const std::string entry =
+        f == "joint"  ? "{signal: Tau, joint: " + v + ", stat: max, max: 1}"
+        : f == "tol"  ? "{metric: peak_force, near: 1, tol: " + v + "}"
+        : f == "last" ? "{signal: TrueForc, axis: z, stat: mean, last: " + v + ", min: 0}"
+        : f == "index"
+            ? "{signal: TrueForc, axis: z, stat: mean, after: contact, index: " + v + ", min: 0}"
+        : f == "equal" ? "{count: contacts, equal: " + v + "}"
+                       : "{count: contacts, " + f + ": " + v + "}";
+    return {"expect:\n  - " + entry + "\n", "expect[0]." + f};
+  }
   if (key == "surface.position" || key == "surface.size") {
     const auto dot = key.find('.');
     return {"surface: {" + key.substr(dot + 1) + ": [" + v + ", 0.5, 0.5]}\n", key + "[0]"};
@@ -480,6 +493,8 @@ TEST(Scenario, KeyTableIsWhatTheParserEnforces) {
       if (k.integer) return std::to_string(std::llround(b) + (open ? 0 : dir));
       return number(open ? b : b + dir * std::max(1e-9 * std::fabs(b), 1e-12));
     };
+    // An expectation's bounds (min, max, near) take any finite number: nothing lies outside.
+    if (key.rfind("expect[i].", 0) == 0 && !std::isfinite(r.lo) && !std::isfinite(r.hi)) continue;
     if (std::isfinite(r.lo)) outside.push_back(beyond(r.lo, r.lo_open, -1));
     if (std::isfinite(r.hi)) outside.push_back(beyond(r.hi, r.hi_open, +1));
     ASSERT_FALSE(outside.empty()) << key << ": a number key without a bound";
