@@ -783,7 +783,8 @@ void drawPanels(UiModel& m, const FrameLayout& l, UiRequests& req) {
     if (header("Compare")) comparePanel(m, req);
     if (header("Timing")) timingPanel(m);
     if (header("Input")) inputPanel(m, req);
-    if (header("Expectations")) expectPanel(m.expect);
+    // Only for a scenario that has expectations (the others' column is as it was).
+    if (!m.expect.rows.empty() && header("Expectations")) expectPanel(m.expect);
     if (m.left_scroll >= 0) {
       ImGui::SetScrollY(m.left_scroll);
       m.left_scroll = -1;
