@@ -130,56 +130,54 @@ std::optional<Spec> parseSpecText(const std::string& text_in, const std::string&
     const Val r{*root, "", 1};
     if (!r.node.IsMap()) r.fail(found(r.node), "a map with keys scenario, seeds, axes, map");
     bool have_scenario = false, have_axes = false;
-    forEach(
-        r, {"scenario", "seeds", "axes", "map", "classify"},
-        [&](const std::string& k, const Val& v) {
-          if (k == "scenario") {
-            s.scenario = text(v, "a path to a scenario file");
-            scenario_line = v.line();
-            have_scenario = true;
-          } else if (k == "seeds") {
-            if (v.node.IsSequence()) {
-              if (v.node.size() == 0) v.fail("an empty list", "a count or a list of seeds");
-              for (std::size_t i = 0; i < v.node.size(); ++i) {
-                const auto seed =
-                    static_cast<std::uint64_t>(integer(v.at(i), closed(0, 9.007199254740992e15)));
-                for (auto q : s.seeds)
-                  if (q == seed)
-                    v.at(i).fail("seed " + std::to_string(seed) + " a second time",
-                                 "each seed once");
-                s.seeds.push_back(seed);
-              }
-            } else {
-              const long long n = integer(v, closed(1, 1e6));
-              for (long long i = 1; i <= n; ++i) s.seeds.push_back(static_cast<std::uint64_t>(i));
-            }
-          } else if (k == "axes") {
-            have_axes = true;
-            if (!v.node.IsMap() || v.node.size() == 0)
-              v.fail(found(v.node), "a map of scenario keys to values or {from, to, steps}");
-            for (auto it = v.node.begin(); it != v.node.end(); ++it) {
-              const int kl = lineOf(it->first, v.line());
-              if (!it->first.IsScalar())
-                throw Fail{"axes", kl,
-                           "found a key that is " + found(it->first) + "; allowed a scenario key"};
-              const std::string key = it->first.Scalar();
-              for (const auto& a : s.axes)
-                if (a.key == key)
-                  throw Fail{"axes." + key, kl, "found the key a second time; allowed once"};
-              Axis a;
-              axis(key, Val{it->second, "axes." + key, kl}, a);
-              s.axes.push_back(std::move(a));
-            }
-          } else if (k == "map") {
-            map_val = v;
-          } else if (k == "classify") {
-            const std::string w = text(v, "metrics or expectations");
-            if (w != "metrics" && w != "expectations")
-              v.fail(found(v.node), "metrics or expectations");
-            s.by_expectations = w == "expectations";
-            s.classify_line = v.line();
+    const std::vector<std::string_view> spec_keys = {"scenario", "seeds", "axes", "map",
+                                                     "classify"};
+    forEach(r, spec_keys, [&](const std::string& k, const Val& v) {
+      if (k == "scenario") {
+        s.scenario = text(v, "a path to a scenario file");
+        scenario_line = v.line();
+        have_scenario = true;
+      } else if (k == "seeds") {
+        if (v.node.IsSequence()) {
+          if (v.node.size() == 0) v.fail("an empty list", "a count or a list of seeds");
+          for (std::size_t i = 0; i < v.node.size(); ++i) {
+            const auto seed =
+                static_cast<std::uint64_t>(integer(v.at(i), closed(0, 9.007199254740992e15)));
+            for (auto q : s.seeds)
+              if (q == seed)
+                v.at(i).fail("seed " + std::to_string(seed) + " a second time", "each seed once");
+            s.seeds.push_back(seed);
           }
-        });
+        } else {
+          const long long n = integer(v, closed(1, 1e6));
+          for (long long i = 1; i <= n; ++i) s.seeds.push_back(static_cast<std::uint64_t>(i));
+        }
+      } else if (k == "axes") {
+        have_axes = true;
+        if (!v.node.IsMap() || v.node.size() == 0)
+          v.fail(found(v.node), "a map of scenario keys to values or {from, to, steps}");
+        for (auto it = v.node.begin(); it != v.node.end(); ++it) {
+          const int kl = lineOf(it->first, v.line());
+          if (!it->first.IsScalar())
+            throw Fail{"axes", kl,
+                       "found a key that is " + found(it->first) + "; allowed a scenario key"};
+          const std::string key = it->first.Scalar();
+          for (const auto& a : s.axes)
+            if (a.key == key)
+              throw Fail{"axes." + key, kl, "found the key a second time; allowed once"};
+          Axis a;
+          axis(key, Val{it->second, "axes." + key, kl}, a);
+          s.axes.push_back(std::move(a));
+        }
+      } else if (k == "map") {
+        map_val = v;
+      } else if (k == "classify") {
+        const std::string w = text(v, "metrics or expectations");
+        if (w != "metrics" && w != "expectations") v.fail(found(v.node), "metrics or expectations");
+        s.by_expectations = w == "expectations";
+        s.classify_line = v.line();
+      }
+    });
     if (!have_scenario) r.fail("no 'scenario'", "a map with a scenario, seeds, axes and map");
     if (!have_axes) r.fail("no 'axes'", "a map with a scenario, seeds, axes and map");
     if (s.seeds.empty()) s.seeds.push_back(1);
