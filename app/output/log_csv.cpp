@@ -3,8 +3,8 @@
 #include <charconv>
 #include <cstdio>
 
+#include "control/stack/commands.hpp"
 #include "control/stack/safety_filter.hpp"
-#include "control/strategies/strategy.hpp"
 
 namespace forcelab::app {
 
@@ -34,43 +34,6 @@ void names(std::string& out, const char* base, int n) {
   }
 }
 
-/// The `event` column: "switch:impact", "gains:Kfi", "zero_sensor", "safety_stop:operator stop"...
-void eventName(std::string& out, const LogRow& r) {
-  const auto& all = control::strategies();
-  switch (static_cast<LogEvent>(r.event)) {
-    case LogEvent::kNone:
-      return;
-    case LogEvent::kSwitch:
-      out += "switch:";
-      if (r.event_arg < all.size()) out += all[r.event_arg].type;
-      return;
-    case LogEvent::kGains: {
-      out += "gains:";
-      if (r.controller < all.size() && r.event_arg < all[r.controller].params.size())
-        out += all[r.controller].params[r.event_arg].name;
-      return;
-    }
-    case LogEvent::kSwitching:
-      out += r.event_arg ? "switching:bidirectional" : "switching:unidirectional";
-      return;
-    case LogEvent::kThresholds:
-      out += "thresholds";
-      return;
-    case LogEvent::kZeroSensor:
-      out += "zero_sensor";
-      return;
-    case LogEvent::kSafetyStop:
-      out += "safety_stop";
-      return;
-    case LogEvent::kClearStop:
-      out += "clear_stop";
-      return;
-    case LogEvent::kScript:
-      out += "script";
-      return;
-  }
-}
-
 void row(std::string& out, const LogRow& r, int joints,
          const std::vector<std::string>& controller_names) {
   num(out, r.t);
@@ -87,7 +50,9 @@ void row(std::string& out, const LogRow& r, int joints,
   out += ',';
   if (r.safety != 0) out += control::safetyReasonName(static_cast<control::SafetyReason>(r.safety));
   out += ',';
-  eventName(out, r);
+  // The `event` column: "switch:impact", "gains:Kfi", "zero_sensor"... (control's event table).
+  control::act::appendLogText(out, static_cast<control::act::Event>(r.event), r.event_arg,
+                              r.controller);
   out += '\n';
 }
 

@@ -61,42 +61,9 @@ ui::TelemetrySample sampleOf(const TelemetryPoint& p) {
 ui::EventMark markOf(const Marker& m) {
   ui::EventMark e;
   e.t = m.t;
-  const auto& all = control::strategies();
-  const std::string type = m.strategy >= 0 && m.strategy < static_cast<int>(all.size())
-                               ? std::string(all[static_cast<size_t>(m.strategy)].type)
-                               : std::string("?");
-  switch (m.kind) {
-    case Marker::Kind::kSwitch:
-      e.label = "-> " + type;
-      e.color = IM_COL32(120, 200, 255, 255);
-      break;
-    case Marker::Kind::kGains:
-      e.label = "gains";
-      e.color = IM_COL32(200, 200, 120, 255);
-      break;
-    case Marker::Kind::kZeroSensor:
-      e.label = "re-zero";
-      e.color = IM_COL32(160, 255, 160, 255);
-      break;
-    case Marker::Kind::kSafetyStop:
-      e.label =
-          "STOP: " +
-          std::string(control::safetyReasonName(static_cast<control::SafetyReason>(m.reason)));
-      e.color = IM_COL32(255, 80, 70, 255);
-      break;
-    case Marker::Kind::kClearStop:
-      e.label = "stop cleared";
-      e.color = IM_COL32(255, 170, 160, 255);
-      break;
-    case Marker::Kind::kSwitching:
-      e.label = "switching";
-      e.color = IM_COL32(255, 150, 60, 255);
-      break;
-    case Marker::Kind::kScript:
-      e.label = "script";
-      e.color = IM_COL32(200, 140, 255, 255);
-      break;
-  }
+  e.label = act::markerText(m.event, m.arg, m.strategy);
+  const std::uint32_t c = act::eventInfo(m.event).rgba;
+  e.color = IM_COL32((c >> 24) & 0xFF, (c >> 16) & 0xFF, (c >> 8) & 0xFF, c & 0xFF);
   return e;
 }
 

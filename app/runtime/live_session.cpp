@@ -94,12 +94,13 @@ void LiveSession::passRetired() noexcept {
   }
 }
 
-void LiveSession::mark(Marker::Kind k, std::uint8_t reason) noexcept {
+void LiveSession::mark(act::Event e, std::uint8_t arg) noexcept {
+  if (act::eventInfo(e).marker.empty()) return;
   Marker m;
-  m.kind = k;
+  m.event = e;
+  m.arg = arg;
   m.t = sim_->time();
   m.strategy = sim_->strategyType();
-  m.reason = reason;
   markers_.push(m);
 }
 
@@ -108,23 +109,13 @@ void LiveSession::apply(Request& r) noexcept {
       [&](auto& x) {
         using T = std::decay_t<decltype(x)>;
         if constexpr (std::is_same_v<T, act::Action>) {
-          const bool ok = sim_->apply(x);
-          if (!ok) {
+          if (!sim_->apply(x)) {
             ++rejected_;
             return;
           }
-          std::visit(
-              [&](const auto& a) {
-                using A = std::decay_t<decltype(a)>;
-                if constexpr (std::is_same_v<A, act::Switch>) mark(Marker::Kind::kSwitch);
-                if constexpr (std::is_same_v<A, act::Gains>) mark(Marker::Kind::kGains);
-                if constexpr (std::is_same_v<A, act::ZeroSensor>) mark(Marker::Kind::kZeroSensor);
-                if constexpr (std::is_same_v<A, act::ClearStop>) mark(Marker::Kind::kClearStop);
-                if constexpr (std::is_same_v<A, act::Bidirectional> ||
-                              std::is_same_v<A, act::Thresholds>)
-                  mark(Marker::Kind::kSwitching);
-              },
-              x);
+          // A stop is marked when the stack's reason changes, whatever tripped it (work()).
+          if (sim_->appliedEvent() != act::Event::kSafetyStop)
+            mark(sim_->appliedEvent(), sim_->appliedArg());
         } else if constexpr (std::is_same_v<T, req::Pause>) {
           paused_ = x.on;
         } else if constexpr (std::is_same_v<T, req::Step>) {
@@ -133,7 +124,7 @@ void LiveSession::apply(Request& r) noexcept {
           stop_.store(true, std::memory_order_relaxed);
         } else if constexpr (std::is_same_v<T, req::PlayScript>) {
           sim_->playScript();
-          mark(Marker::Kind::kScript);
+          mark(act::Event::kScript);
         } else if constexpr (std::is_same_v<T, req::Recording>) {
           sim_->setRecording(x.on);
         }
@@ -162,7 +153,7 @@ bool LiveSession::work() noexcept {
   sim_->recordCycleTime(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   const control::SafetyReason now = sim_->stack().safety().reason();
   if (now != last_safety_ && now != control::SafetyReason::kNone)
-    mark(Marker::Kind::kSafetyStop, static_cast<std::uint8_t>(now));
+    mark(act::Event::kSafetyStop, static_cast<std::uint8_t>(now));
   last_safety_ = now;
   publish();
   TelemetryPoint p;

@@ -12,10 +12,10 @@
 #include <string>
 #include <variant>
 
-#include "app/runtime/actions.hpp"
 #include "app/runtime/exchange.hpp"
 #include "app/runtime/rt.hpp"
 #include "app/runtime/simulation.hpp"
+#include "control/stack/commands.hpp"
 
 namespace forcelab::app {
 
@@ -63,20 +63,13 @@ struct TelemetryPoint {
 /// Fills a telemetry point from a simulation (as fillFrame).
 void fillTelemetry(TelemetryPoint& p, const Simulation& sim) noexcept;
 
-/// Something that happened at a time, for the plots' vertical markers.
+/// Something that happened at a time, for the plots' vertical markers: an event of control's
+/// event table (control/stack/commands.hpp), which also gives its label and colour.
 struct Marker {
-  enum class Kind : std::uint8_t {
-    kSwitch,
-    kGains,
-    kZeroSensor,
-    kSafetyStop,
-    kClearStop,
-    kSwitching,  // hybrid direction or thresholds
-    kScript,     // the input script started
-  } kind = Kind::kSwitch;
+  act::Event event = act::Event::kNone;
+  std::uint8_t arg = 0;  // the event's argument (a strategy, a gain's index, a stop's reason)
   double t = 0;
-  int strategy = 0;         // the strategy running after it
-  std::uint8_t reason = 0;  // kSafetyStop: control::SafetyReason
+  int strategy = 0;  // the strategy running after it
 };
 
 /// Session controls (not simulation actions).
@@ -144,7 +137,7 @@ class LiveSession {
  private:
   bool work() noexcept;
   void publish() noexcept;
-  void mark(Marker::Kind k, std::uint8_t reason = 0) noexcept;
+  void mark(act::Event e, std::uint8_t arg = 0) noexcept;
   void passRetired() noexcept;
 
   std::unique_ptr<Simulation> sim_;

@@ -33,22 +33,10 @@ struct LogRow {
   bool contact = false;
   std::uint8_t controller = 0;  // index into the run's controller-name table
   std::uint8_t safety = 0;      // control::SafetyReason
-  std::uint8_t event = 0;       // LogEvent: what was applied at the start of this cycle
+  std::uint8_t event = 0;       // control::act::Event applied at the start of this cycle
   std::uint8_t event_arg = 0;   // its argument (a strategy or a gain's index)
 };
 
-/// The log's `event` column: an action applied at the start of the row's cycle.
-enum class LogEvent : std::uint8_t {
-  kNone = 0,
-  kSwitch,      // arg: the strategy switched to (index in control::strategies())
-  kGains,       // arg: the first gain that changed (index in the strategy's parameters)
-  kSwitching,   // hybrid direction
-  kThresholds,  // hybrid thresholds
-  kZeroSensor,
-  kSafetyStop,  // the operator's (or the watchdog's) stop
-  kClearStop,
-  kScript,  // the input script started
-};
 static_assert(std::is_trivially_copyable_v<LogRow>);
 
 class RunLog {

@@ -421,7 +421,7 @@ void Simulation::setLiveInput(InputSource* live) { input_->setLive(live); }
 
 void Simulation::playScript() noexcept {
   input_->play(t_);
-  if (pending_event_ == LogEvent::kNone) pending_event_ = LogEvent::kScript;
+  if (pending_event_ == act::Event::kNone) pending_event_ = act::Event::kScript;
 }
 
 bool Simulation::scriptPlaying() const noexcept { return input_->playing(); }
@@ -449,8 +449,7 @@ void Simulation::noteApplied(const act::Action& a) noexcept {
 
 bool Simulation::apply(act::Action& a) noexcept {
   bool ok = true;
-  LogEvent ev = LogEvent::kNone;
-  std::uint8_t arg = 0;
+  std::uint8_t arg = 0;  // the event's argument, as kEvents' row for this action reads it
   std::visit(
       [&](auto& x) {
         using T = std::decay_t<decltype(x)>;
@@ -466,7 +465,6 @@ bool Simulation::apply(act::Action& a) noexcept {
           type_ = x.type;
           ++instance_;
           used_[static_cast<std::size_t>(x.type)] = true;
-          ev = LogEvent::kSwitch;
           arg = static_cast<std::uint8_t>(x.type);
         } else if constexpr (std::is_same_v<T, act::Gains>) {
           if (x.type != type_ || x.instance != instance_) {
@@ -482,40 +480,38 @@ bool Simulation::apply(act::Action& a) noexcept {
             }
           }
           stack_.setParams(x.params);
-          ev = LogEvent::kGains;
         } else if constexpr (std::is_same_v<T, act::Bidirectional>) {
           stack_.setBidirectional(x.on);
-          ev = LogEvent::kSwitching;
           arg = x.on ? 1 : 0;
         } else if constexpr (std::is_same_v<T, act::Thresholds>) {
           stack_.setThresholds(x.to_force, x.from_force);
-          ev = LogEvent::kThresholds;
         } else if constexpr (std::is_same_v<T, act::ZeroSensor>) {
           stack_.zeroSensor();
-          ev = LogEvent::kZeroSensor;
         } else if constexpr (std::is_same_v<T, act::SafetyStop>) {
           stack_.tripSafety(x.reason);
-          ev = LogEvent::kSafetyStop;
           arg = static_cast<std::uint8_t>(x.reason);
         } else if constexpr (std::is_same_v<T, act::ClearStop>) {
           stack_.clearStop();
-          ev = LogEvent::kClearStop;
         } else if constexpr (std::is_same_v<T, act::PlantFault>) {
           if (x.part == act::PlantFault::Part::kForceSensor)
             world_->setSensorFault(x.on);
           else
             world_->setResolverFault(x.on);
+        } else {
+          static_assert(sizeof(T) == 0, "every action is applied");
         }
       },
       a);
-  if (ok) {
-    noteApplied(a);
-    if (pending_event_ == LogEvent::kNone) {  // one event a row: the first applied in a cycle
-      pending_event_ = ev;
-      pending_arg_ = arg;
-    }
+  if (!ok) return false;
+  noteApplied(a);
+  applied_event_ = act::eventOf(a);
+  applied_arg_ = arg;
+  // One event a row: the first applied in a cycle that the log shows.
+  if (pending_event_ == act::Event::kNone && act::logged(applied_event_)) {
+    pending_event_ = applied_event_;
+    pending_arg_ = arg;
   }
-  return ok;
+  return true;
 }
 
 control::Strategy* Simulation::takeRetired() noexcept {
@@ -581,7 +577,7 @@ void Simulation::controlStep() noexcept {
   row.safety = static_cast<std::uint8_t>(r.safety);
   row.event = static_cast<std::uint8_t>(pending_event_);
   row.event_arg = pending_arg_;
-  pending_event_ = LogEvent::kNone;
+  pending_event_ = act::Event::kNone;
   log_.append(row);
 }
 

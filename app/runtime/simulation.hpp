@@ -17,13 +17,16 @@
 #include "app/config/scenario.hpp"
 #include "app/config/scenario_keys.hpp"
 #include "app/input/reader.hpp"
-#include "app/runtime/actions.hpp"
 #include "app/runtime/rt.hpp"
 #include "app/runtime/run_log.hpp"
+#include "control/stack/commands.hpp"
 #include "control/stack/control_stack.hpp"
 #include "physics/world.hpp"
 
 namespace forcelab::app {
+
+/// The command vocabulary (control/stack/commands.hpp), as app/ names it.
+namespace act = control::act;
 
 enum class RunMode { kScenario, kSession };
 
@@ -123,6 +126,10 @@ class Simulation {
   /// Applies an action now. False when it was rejected (act::Gains for a strategy no longer
   /// running). A Switch takes the strategy; the old one waits in retired() until taken.
   bool apply(act::Action& a) noexcept;
+  /// The event (control/stack/commands.hpp's kEvents) of the last action apply() took, and its
+  /// argument: what the plots' marker of it says.
+  act::Event appliedEvent() const noexcept { return applied_event_; }
+  std::uint8_t appliedArg() const noexcept { return applied_arg_; }
   /// The running strategy: its registry index and the count of switches so far (the identity a
   /// gain request must name).
   int strategyType() const { return type_; }
@@ -218,9 +225,11 @@ class Simulation {
   control::HybridMask prev_mode_;
   int type_ = 0;
   std::uint32_t instance_ = 0;
-  std::array<bool, 32> used_{};               // registry indices that have run
-  LogEvent pending_event_ = LogEvent::kNone;  // for the next log row
+  std::array<bool, 32> used_{};                   // registry indices that have run
+  act::Event pending_event_ = act::Event::kNone;  // for the next log row
   std::uint8_t pending_arg_ = 0;
+  act::Event applied_event_ = act::Event::kNone;  // of the last apply() that took effect
+  std::uint8_t applied_arg_ = 0;
 };
 
 }  // namespace forcelab::app
