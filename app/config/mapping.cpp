@@ -66,8 +66,8 @@ int axisIndex(const Val& key_val, const std::string& k) {
 }
 
 int actionIndex(const Val& key_val, const std::string& k) {
-  for (int i = 0; i < kActionCount; ++i)
-    if (k == kActionNames[static_cast<std::size_t>(i)]) return i;
+  for (int i = 0; i < kPadActionCount; ++i)
+    if (k == kPadActionNames[static_cast<std::size_t>(i)]) return i;
   key_val.fail("action '" + k + "'",
                "next_strategy, previous_strategy, toggle_switching, zero_sensor, stop");
 }
@@ -260,12 +260,13 @@ Mapping defaultMapping() {
   m.axes[4] = {axis(SDL_CONTROLLER_AXIS_RIGHTX, 1)};
   m.axes[5] = {btn(SDL_CONTROLLER_BUTTON_DPAD_RIGHT, 1), btn(SDL_CONTROLLER_BUTTON_DPAD_LEFT, -1)};
   auto B = [](SDL_GameControllerButton b) { return static_cast<int>(b); };
-  m.buttons[static_cast<int>(Action::kNextStrategy)] = {B(SDL_CONTROLLER_BUTTON_RIGHTSHOULDER)};
-  m.buttons[static_cast<int>(Action::kPreviousStrategy)] = {B(SDL_CONTROLLER_BUTTON_LEFTSHOULDER)};
-  m.buttons[static_cast<int>(Action::kToggleSwitching)] = {B(SDL_CONTROLLER_BUTTON_Y)};
-  m.buttons[static_cast<int>(Action::kZeroSensor)] = {B(SDL_CONTROLLER_BUTTON_BACK)};
-  m.buttons[static_cast<int>(Action::kStop)] = {B(SDL_CONTROLLER_BUTTON_B),
-                                                B(SDL_CONTROLLER_BUTTON_START)};
+  m.buttons[static_cast<int>(PadAction::kNextStrategy)] = {B(SDL_CONTROLLER_BUTTON_RIGHTSHOULDER)};
+  m.buttons[static_cast<int>(PadAction::kPreviousStrategy)] = {
+      B(SDL_CONTROLLER_BUTTON_LEFTSHOULDER)};
+  m.buttons[static_cast<int>(PadAction::kToggleSwitching)] = {B(SDL_CONTROLLER_BUTTON_Y)};
+  m.buttons[static_cast<int>(PadAction::kZeroSensor)] = {B(SDL_CONTROLLER_BUTTON_BACK)};
+  m.buttons[static_cast<int>(PadAction::kStop)] = {B(SDL_CONTROLLER_BUTTON_B),
+                                                   B(SDL_CONTROLLER_BUTTON_START)};
   m.strategies = {"integral", "impact", "impedance", "pd_filtered"};
   m.select_buttons = {{B(SDL_CONTROLLER_BUTTON_A), 0}, {B(SDL_CONTROLLER_BUTTON_X), 1}};
   auto K = [](SDL_Scancode s) { return static_cast<int>(s); };
@@ -281,11 +282,11 @@ Mapping defaultMapping() {
                   {K(SDL_SCANCODE_DOWN)},
                   {K(SDL_SCANCODE_LEFT)},
                   {K(SDL_SCANCODE_PAGEDOWN)}}};
-  m.keys[static_cast<int>(Action::kNextStrategy)] = {K(SDL_SCANCODE_N)};
-  m.keys[static_cast<int>(Action::kPreviousStrategy)] = {K(SDL_SCANCODE_P)};
-  m.keys[static_cast<int>(Action::kToggleSwitching)] = {K(SDL_SCANCODE_B)};
-  m.keys[static_cast<int>(Action::kZeroSensor)] = {K(SDL_SCANCODE_Z)};
-  m.keys[static_cast<int>(Action::kStop)] = {K(SDL_SCANCODE_ESCAPE), K(SDL_SCANCODE_SPACE)};
+  m.keys[static_cast<int>(PadAction::kNextStrategy)] = {K(SDL_SCANCODE_N)};
+  m.keys[static_cast<int>(PadAction::kPreviousStrategy)] = {K(SDL_SCANCODE_P)};
+  m.keys[static_cast<int>(PadAction::kToggleSwitching)] = {K(SDL_SCANCODE_B)};
+  m.keys[static_cast<int>(PadAction::kZeroSensor)] = {K(SDL_SCANCODE_Z)};
+  m.keys[static_cast<int>(PadAction::kStop)] = {K(SDL_SCANCODE_ESCAPE), K(SDL_SCANCODE_SPACE)};
   m.select_keys = {{K(SDL_SCANCODE_1), 0},
                    {K(SDL_SCANCODE_2), 1},
                    {K(SDL_SCANCODE_3), 2},
@@ -334,14 +335,14 @@ std::vector<MappingRow> describeAxes(const Mapping& m) {
 
 std::vector<MappingRow> describeActions(const Mapping& m) {
   std::vector<MappingRow> rows;
-  for (int a = 0; a < kActionCount; ++a) {
+  for (int a = 0; a < kPadActionCount; ++a) {
     const auto k = static_cast<std::size_t>(a);
     std::string src;
     for (int b : m.buttons[k])
       src += (src.empty() ? "" : ", ") + std::string(SDL_GameControllerGetStringForButton(
                                              static_cast<SDL_GameControllerButton>(b)));
     if (!m.keys[k].empty()) src += (src.empty() ? "key " : "; key ") + keyNames(m.keys[k]);
-    rows.push_back({kActionNames[k], src, 1});
+    rows.push_back({kPadActionNames[k], src, 1});
   }
   for (const auto& [b, idx] : m.select_buttons) {
     rows.push_back({"select " + m.strategies[static_cast<std::size_t>(idx)],

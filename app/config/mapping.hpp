@@ -16,8 +16,10 @@
 
 namespace forcelab::app {
 
-/// What a button (or key) can do. Edge-triggered: a press is reported once.
-enum class Action : std::uint8_t {
+/// What a gamepad button (or key) can do, as the mapping file names it. Edge-triggered: a press
+/// is reported once. The desktop app turns each into a command (an act::Action, or a switch to
+/// another strategy in the mapping's list).
+enum class PadAction : std::uint8_t {
   kNextStrategy = 0,
   kPreviousStrategy,
   kToggleSwitching,  // uni- <-> bidirectional hybrid switching
@@ -25,9 +27,9 @@ enum class Action : std::uint8_t {
   kStop,             // safety stop: the arm holds
   kCount
 };
-inline constexpr int kActionCount = static_cast<int>(Action::kCount);
-/// The mapping file's names for the actions, indexed by Action.
-inline constexpr std::array<const char*, kActionCount> kActionNames = {
+inline constexpr int kPadActionCount = static_cast<int>(PadAction::kCount);
+/// The mapping file's names for the actions, indexed by PadAction.
+inline constexpr std::array<const char*, kPadActionCount> kPadActionNames = {
     "next_strategy", "previous_strategy", "toggle_switching", "zero_sensor", "stop"};
 
 /// One term of a task axis: scale * value(source). Sources are SDL's GameController names:
@@ -45,13 +47,13 @@ struct Mapping {
   double deadzone = 0.15;          // sticks, fraction of full deflection
   double trigger_deadzone = 0.05;  // triggers
   std::array<std::vector<AxisTerm>, control::kAxes> axes;  // summed, then clamped to [-1, 1]
-  std::array<std::vector<int>, kActionCount> buttons;      // SDL_GameControllerButton per action
+  std::array<std::vector<int>, kPadActionCount> buttons;   // SDL_GameControllerButton per action
   std::vector<std::string> strategies;                     // the list next/previous cycle through
   std::vector<std::pair<int, int>> select_buttons;         // (button, index into strategies)
   // Keyboard fallback (SDL scancodes).
   double key_deflection = 1.0;  // a held key's deflection
   std::array<std::vector<int>, control::kAxes> key_plus, key_minus;
-  std::array<std::vector<int>, kActionCount> keys;
+  std::array<std::vector<int>, kPadActionCount> keys;
   std::vector<std::pair<int, int>> select_keys;  // (scancode, index into strategies)
 };
 

@@ -347,7 +347,7 @@ int runDesktop(const Scenario& first, const Options& o) {
     input.publish(in.axes, in.connected || in.keyboard);
     for (auto& m : dev.takeMessages()) message = m;
     const auto& names = dev.mapping().strategies;
-    if (in.has(Action::kNextStrategy) || in.has(Action::kPreviousStrategy) || in.select >= 0) {
+    if (in.has(PadAction::kNextStrategy) || in.has(PadAction::kPreviousStrategy) || in.select >= 0) {
       const int cur = frame.strategy;
       int pos = -1;
       for (size_t i = 0; i < names.size(); ++i)
@@ -355,14 +355,14 @@ int runDesktop(const Scenario& first, const Options& o) {
       if (!names.empty()) {
         const int n = static_cast<int>(names.size());
         const int next = in.select >= 0                  ? in.select
-                         : in.has(Action::kNextStrategy) ? (pos + 1) % n
+                         : in.has(PadAction::kNextStrategy) ? (pos + 1) % n
                                                          : (pos <= 0 ? n - 1 : pos - 1);
         switchTo(control::strategyIndex(names[static_cast<size_t>(next)]));
       }
     }
-    if (in.has(Action::kToggleSwitching)) act(act::Bidirectional{!frame.bidirectional});
-    if (in.has(Action::kZeroSensor)) act(act::ZeroSensor{});
-    if (in.has(Action::kStop)) act(act::SafetyStop{control::SafetyReason::kOperator});
+    if (in.has(PadAction::kToggleSwitching)) act(act::Bidirectional{!frame.bidirectional});
+    if (in.has(PadAction::kZeroSensor)) act(act::ZeroSensor{});
+    if (in.has(PadAction::kStop)) act(act::SafetyStop{control::SafetyReason::kOperator});
 
     // Frame, telemetry and markers from the control thread.
     run.session->latest(frame);

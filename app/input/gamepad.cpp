@@ -142,7 +142,7 @@ void InputDevice::handleEvent(const SDL_Event& e) {
     case SDL_CONTROLLERBUTTONDOWN:
       if (d.gc && e.cbutton.which == d.id) {
         const int b = e.cbutton.button;
-        for (int a = 0; a < kActionCount; ++a) {
+        for (int a = 0; a < kPadActionCount; ++a) {
           const auto& list = mapping_.buttons[static_cast<std::size_t>(a)];
           if (std::find(list.begin(), list.end(), b) != list.end()) d.press(1u << a);
         }
@@ -158,7 +158,7 @@ void InputDevice::handleEvent(const SDL_Event& e) {
       d.keys[static_cast<std::size_t>(sc)] = down;
       if (down && e.key.repeat == 0) {
         // Key actions work with or without a gamepad (Escape stops whatever is connected).
-        for (int a = 0; a < kActionCount; ++a) {
+        for (int a = 0; a < kPadActionCount; ++a) {
           const auto& list = mapping_.keys[static_cast<std::size_t>(a)];
           if (std::find(list.begin(), list.end(), sc) != list.end()) d.press(1u << a);
         }

@@ -32,9 +32,11 @@ struct InputSample {
   control::Vec6 axes = control::Vec6::Zero();
   bool connected = false;     // a gamepad is open (false: keyboard fallback or nothing)
   bool keyboard = false;      // the axes came from the keyboard fallback
-  std::uint32_t actions = 0;  // bit (1 << Action) set when pressed since the previous read
+  std::uint32_t actions = 0;  // bit (1 << PadAction) set when pressed since the previous read
   int select = -1;            // strategies[select] chosen by a button/key since the last read
-  [[nodiscard]] bool has(Action a) const noexcept { return (actions >> static_cast<int>(a)) & 1u; }
+  [[nodiscard]] bool has(PadAction a) const noexcept {
+    return (actions >> static_cast<int>(a)) & 1u;
+  }
 };
 
 /// The gamepad (SDL GameController) with hot-plug, and the keyboard fallback.

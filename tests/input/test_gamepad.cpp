@@ -223,8 +223,8 @@ TEST_F(Gamepad, ButtonsTriggerActionsOnce) {
   dev.pump();
   button(SDL_CONTROLLER_BUTTON_RIGHTSHOULDER, true);
   InputSample s = readAfterPump(dev);
-  EXPECT_TRUE(s.has(Action::kNextStrategy));
-  EXPECT_FALSE(s.has(Action::kStop));
+  EXPECT_TRUE(s.has(PadAction::kNextStrategy));
+  EXPECT_FALSE(s.has(PadAction::kStop));
   s = readAfterPump(dev);  // still held: no new press
   EXPECT_EQ(s.actions, 0u);
   button(SDL_CONTROLLER_BUTTON_RIGHTSHOULDER, false);
@@ -233,11 +233,11 @@ TEST_F(Gamepad, ButtonsTriggerActionsOnce) {
   button(SDL_CONTROLLER_BUTTON_BACK, true);
   button(SDL_CONTROLLER_BUTTON_B, true);
   s = readAfterPump(dev);
-  EXPECT_TRUE(s.has(Action::kPreviousStrategy));
-  EXPECT_TRUE(s.has(Action::kToggleSwitching));
-  EXPECT_TRUE(s.has(Action::kZeroSensor));
-  EXPECT_TRUE(s.has(Action::kStop));
-  EXPECT_FALSE(s.has(Action::kNextStrategy));
+  EXPECT_TRUE(s.has(PadAction::kPreviousStrategy));
+  EXPECT_TRUE(s.has(PadAction::kToggleSwitching));
+  EXPECT_TRUE(s.has(PadAction::kZeroSensor));
+  EXPECT_TRUE(s.has(PadAction::kStop));
+  EXPECT_FALSE(s.has(PadAction::kNextStrategy));
   // Direct selection: x selects "impact" (default mapping).
   button(SDL_CONTROLLER_BUTTON_X, true);
   s = readAfterPump(dev);
@@ -330,13 +330,13 @@ TEST_F(Gamepad, KeyboardFallback) {
   EXPECT_FALSE(s.connected);
   EXPECT_EQ(s.axes[0], 1.0);
   EXPECT_EQ(s.axes[2], -1.0);
-  EXPECT_TRUE(s.has(Action::kStop));
+  EXPECT_TRUE(s.has(PadAction::kStop));
   key(SDL_SCANCODE_W, false);
   key(SDL_SCANCODE_2, true);
   s = readAfterPump(dev);
   EXPECT_EQ(s.axes[0], 0.0);
   EXPECT_EQ(s.axes[2], -1.0);
-  EXPECT_FALSE(s.has(Action::kStop));
+  EXPECT_FALSE(s.has(PadAction::kStop));
   ASSERT_GE(s.select, 0);
   EXPECT_EQ(dev.mapping().strategies[static_cast<std::size_t>(s.select)], "impact");
   // A gamepad takes over the axes when plugged in (held keys no longer move the arm).
@@ -368,7 +368,7 @@ TEST_F(Gamepad, MappingFromFileTakesEffect) {
   const InputSample s = readAfterPump(dev);
   EXPECT_NEAR(s.axes[2], 0.5, kTol);
   EXPECT_EQ(s.axes[0], 0.0);
-  EXPECT_TRUE(s.has(Action::kStop));
+  EXPECT_TRUE(s.has(PadAction::kStop));
   std::filesystem::remove(f);
 }
 
