@@ -44,6 +44,8 @@ if(FORCELAB_BUILD_UI)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+  # Xlib: the window absorbs the X errors of a window destroyed under it (ui/window.cpp).
+  pkg_check_modules(X11 REQUIRED IMPORTED_TARGET x11)
 endif()
 
 # Include roots: a folder of symbolic links per layer, holding only the source folders that layer

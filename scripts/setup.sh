@@ -6,10 +6,10 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git clang-format
   clang libclang-rt-14-dev
   libeigen3-dev libbullet-dev libbullet-extras-dev
-  libsdl2-dev libimgui-dev libosmesa6-dev libstb-dev
+  libsdl2-dev libimgui-dev libosmesa6-dev libstb-dev libx11-dev
   liburdfdom-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
-  xvfb xauth libgl1-mesa-dri libglx-mesa0
+  xvfb xauth libgl1-mesa-dri libglx-mesa0 xdotool x11-utils
   munge slurmctld slurmd slurm-client
 )
 missing=()

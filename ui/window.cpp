@@ -1,13 +1,76 @@
 #include "ui/window.hpp"
 
 #include <SDL.h>
+#include <SDL_syswm.h>
 #include <backends/imgui_impl_sdl.h>
 #include <imgui.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
 #include <cstring>
 
 namespace forcelab::ui {
+
+namespace {
+
+// Xlib's error handlers are the process's, not a window's: one window at a time installs them.
+// An X error about a window that was destroyed under us (BadWindow, BadDrawable, GLX's
+// BadDrawable from the swap) is expected once it is gone; Xlib's default handler would print it
+// and exit(1) without the session's outputs.
+std::atomic<unsigned long> g_x_window{0};
+std::atomic<bool> g_x_lost{false};
+XErrorHandler g_prev_error = nullptr;
+XIOErrorHandler g_prev_io = nullptr;
+std::function<void()>* g_on_display_lost = nullptr;
+
+int onXError(Display* d, XErrorEvent* e) {
+  const unsigned long w = g_x_window.load();
+  if (w != 0 && (g_x_lost.load() || e->resourceid == w)) {
+    g_x_lost.store(true);
+    return 0;
+  }
+  return g_prev_error ? g_prev_error(d, e) : 0;
+}
+
+int onXIOError(Display* d) {
+  // The connection is gone: Xlib ends the process when this returns. Write what can be written
+  // first (the app's callback uses no X), then end with its status.
+  if (g_on_display_lost != nullptr && *g_on_display_lost) (*g_on_display_lost)();
+  if (g_prev_io != nullptr) return g_prev_io(d);
+  std::_Exit(1);
+}
+
+}  // namespace
+
+bool Window::lost() const { return x_window_ != 0 && g_x_lost.load(); }
+
+void Window::installXHandlers() {
+  SDL_SysWMinfo info;
+  SDL_VERSION(&info.version);
+  if (!SDL_GetWindowWMInfo(window_, &info) || info.subsystem != SDL_SYSWM_X11) return;
+  x_window_ = static_cast<unsigned long>(info.info.x11.window);
+  x_display_ = info.info.x11.display;
+  g_x_window.store(x_window_);
+  g_x_lost.store(false);
+  g_on_display_lost = &on_display_lost;
+  g_prev_error = XSetErrorHandler(onXError);
+  g_prev_io = XSetIOErrorHandler(onXIOError);
+  x_handlers_ = true;
+  // DestroyNotify of our own window arrives as a window-manager event (SDL passes X events on).
+  SDL_EventState(SDL_SYSWMEVENT, SDL_ENABLE);
+}
+
+void Window::removeXHandlers() {
+  if (!x_handlers_) return;
+  XSetErrorHandler(g_prev_error);
+  XSetIOErrorHandler(g_prev_io);
+  g_on_display_lost = nullptr;
+  g_x_window.store(0);
+  x_handlers_ = false;
+  x_window_ = 0;
+  x_display_ = nullptr;
+}
 
 Window::Window() = default;
 Window::~Window() { close(); }
@@ -68,6 +131,7 @@ bool Window::open(const WindowOptions& opt, std::string& err) {
   }
   imgui_sdl_ = true;
   close_requested_ = false;
+  installXHandlers();
   return true;
 }
 
@@ -87,6 +151,11 @@ void Window::close() {
     SDL_DestroyWindow(window_);
     window_ = nullptr;
   }
+  // The errors of a window destroyed under us (the destroy just now among them) are handled
+  // while our handler is installed; then SDL's handlers are put back before SDL's video shuts
+  // down (it restores the ones it found, Xlib's, which exit).
+  if (x_handlers_ && x_display_ != nullptr) XSync(static_cast<Display*>(x_display_), False);
+  removeXHandlers();
   if (sdl_video_) {
     SDL_QuitSubSystem(SDL_INIT_VIDEO);
     sdl_video_ = false;
@@ -125,6 +194,14 @@ bool Window::pollEvents() {
       case SDL_QUIT:
         close_requested_ = true;
         break;
+      case SDL_SYSWMEVENT:
+        if (ev.syswm.msg != nullptr && ev.syswm.msg->subsystem == SDL_SYSWM_X11 &&
+            ev.syswm.msg->msg.x11.event.type == DestroyNotify &&
+            ev.syswm.msg->msg.x11.event.xdestroywindow.window == x_window_) {
+          g_x_lost.store(true);
+          close_requested_ = true;
+        }
+        break;
       case SDL_WINDOWEVENT:
         if (ev.window.event == SDL_WINDOWEVENT_CLOSE &&
             ev.window.windowID == SDL_GetWindowID(window_)) {
@@ -157,11 +234,12 @@ bool Window::pollEvents() {
     }
     if (on_event) on_event(ev);
   }
+  if (lost()) close_requested_ = true;
   return !close_requested_;
 }
 
 void Window::frame(const Scene& scene, const Snapshot& snap, UiModel& model, UiRequests& req) {
-  if (!window_) return;
+  if (!window_ || lost()) return;
   SDL_GL_MakeCurrent(window_, gl_ctx_);
   frame_.makeCurrent();
   ImGui_ImplSDL2_NewFrame();

@@ -50,9 +50,19 @@ class Window {
   /// Drains SDL's event queue: ImGui input, mouse orbit (left drag), pan (right or middle drag),
   /// zoom (wheel) when ImGui does not want the mouse, 'R' resets the view. Events are also
   /// passed to `on_event` when set (gamepad hot-plug for the app). False once the user closed
-  /// the window (or SDL_QUIT arrived).
+  /// the window (or SDL_QUIT arrived), or the window is gone.
   bool pollEvents();
   std::function<void(const SDL_Event&)> on_event;
+
+  /// Whether the window was destroyed under the app (a window manager's or `xdotool
+  /// windowclose`'s XDestroyWindow, not the close button's polite request). Its X errors are
+  /// absorbed (Xlib's default handler would end the process); frame() draws nothing once it is
+  /// gone, and the app closes as after the close button.
+  [[nodiscard]] bool lost() const;
+  /// Called, on the main thread, when the connection to the display ends (`xkill`, the X server
+  /// gone): the last chance to write what the session holds, since Xlib ends the process after
+  /// it. Nothing of the window or SDL's video may be used from it.
+  std::function<void()> on_display_lost;
 
   /// Draws one frame (3-D view + panels) and swaps; requests from the panels are appended.
   void frame(const Scene& scene, const Snapshot& snap, UiModel& model, UiRequests& req);
@@ -72,6 +82,8 @@ class Window {
   void displayBounds(int& w, int& h) const;
   void setMouseOverride(std::optional<MouseOverride> m) { mouse_override_ = m; }
   bool closeRequested() const { return close_requested_; }
+  /// The window's X id (0: not on X11), e.g. for tests that close it the X way.
+  [[nodiscard]] unsigned long xWindow() const { return x_window_; }
 
  private:
   SDL_Window* window_ = nullptr;
@@ -84,6 +96,11 @@ class Window {
   std::optional<MouseOverride> mouse_override_;
   std::vector<std::uint8_t> captured_;
   int cap_w_ = 0, cap_h_ = 0;
+  unsigned long x_window_ = 0;
+  void* x_display_ = nullptr;  // Display*
+  bool x_handlers_ = false;
+  void installXHandlers();
+  void removeXHandlers();
 };
 
 }  // namespace forcelab::ui
