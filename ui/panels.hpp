@@ -293,8 +293,10 @@ inline constexpr ImU32 kColMezXVel = IM_COL32(230, 120, 240, 255);
 inline constexpr ImU32 kColMezP = IM_COL32(90, 230, 230, 255);
 inline constexpr ImU32 kColTrueForc = IM_COL32(235, 235, 235, 255);
 inline constexpr ImU32 kColSHybrid = IM_COL32(255, 150, 60, 255);
-/// A reference run's lines: the live colours, dimmed.
-inline constexpr ImU32 kGhostAlpha = 110;
+/// A reference run's lines: the live colours, dashed, a little transparent (at 200/255 over the
+/// plots' background every series colour keeps a contrast ratio of at least 3:1, WCAG's figure
+/// for graphics; tests/ui check it).
+inline constexpr ImU32 kGhostAlpha = 200;
 inline ImU32 ghostOf(ImU32 c) { return (c & 0x00FFFFFFu) | (kGhostAlpha << 24); }
 
 }  // namespace forcelab::ui

@@ -19,6 +19,10 @@ double niceStep(double range, int max_ticks) {
 
 namespace {
 
+const ImU32 kBg = IM_COL32(22, 24, 28, 255), kGrid = IM_COL32(70, 74, 84, 255),
+            kAxis = IM_COL32(160, 164, 175, 255), kText = IM_COL32(200, 204, 214, 255);
+constexpr const char* kReference = "reference (dashed)";
+
 /// First index with time >= t (series times are non-decreasing).
 int lowerBound(const PlotSeries& s, double t) {
   int lo = 0, hi = s.count;
@@ -40,63 +44,45 @@ void formatTick(char* buf, size_t n, double v, double step) {
   std::snprintf(buf, n, "%.*f", std::clamp(decimals, 0, 6), std::abs(v) < step * 1e-6 ? 0.0 : v);
 }
 
-}  // namespace
-
-PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotState& st, ImVec2 size,
-                     const char* y_label, bool toolbar, std::span<const PlotMarker> markers,
-                     bool marker_labels) {
-  PlotFrame out;
-  ImGui::PushID(id);
-  // Latest time over all series.
-  double t_last = -std::numeric_limits<double>::infinity();
-  for (const auto& s : series) {
-    if (usable(s) && !s.ghost) t_last = std::max(t_last, s.time(s.user, s.count - 1));
+/// The data area and its mapping from (time, value) to pixels.
+struct Axes {
+  ImVec2 a, b;  // top-left, bottom-right
+  double t0 = 0, t1 = 1, y0 = 0, y1 = 1;
+  [[nodiscard]] float X(double t) const {
+    return static_cast<float>(a.x + (t - t0) / (t1 - t0) * (b.x - a.x));
   }
-  if (!std::isfinite(t_last)) {
-    // Only a reference run: show its end.
+  [[nodiscard]] float Y(double v) const {
+    return static_cast<float>(b.y - (v - y0) / (y1 - y0) * (b.y - a.y));
+  }
+};
+
+/// The newest live sample's time; a reference run's end when only a reference is drawn.
+double lastTime(std::span<const PlotSeries> series) {
+  double t_last = -std::numeric_limits<double>::infinity();
+  for (const auto& s : series)
+    if (usable(s) && !s.ghost) t_last = std::max(t_last, s.time(s.user, s.count - 1));
+  if (!std::isfinite(t_last))
     for (const auto& s : series)
       if (usable(s)) t_last = std::max(t_last, s.time(s.user, s.count - 1));
+  return std::isfinite(t_last) ? t_last : 0.0;
+}
+
+void toolbar(PlotState& st, double t_last) {
+  if (ImGui::Checkbox("pause", &st.paused) && st.paused) st.paused_end = t_last;
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(110);
+  float w = static_cast<float>(st.window_s);
+  if (ImGui::SliderFloat("window", &w, 0.5f, 60.f, "%.1f s", ImGuiSliderFlags_Logarithmic)) {
+    st.window_s = std::clamp(static_cast<double>(w), 0.1, 600.0);
   }
-  if (!std::isfinite(t_last)) t_last = 0;
+  ImGui::SameLine();
+  ImGui::Checkbox("auto y", &st.auto_y);
+}
 
-  if (toolbar) {
-    if (ImGui::Checkbox("pause", &st.paused) && st.paused) st.paused_end = t_last;
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(110);
-    float w = static_cast<float>(st.window_s);
-    if (ImGui::SliderFloat("window", &w, 0.5f, 60.f, "%.1f s", ImGuiSliderFlags_Logarithmic)) {
-      st.window_s = std::clamp(static_cast<double>(w), 0.1, 600.0);
-    }
-    ImGui::SameLine();
-    ImGui::Checkbox("auto y", &st.auto_y);
-  }
-  const double t1 = st.paused ? st.paused_end : t_last;
-  const double t0 = t1 - st.window_s;
-
-  ImVec2 avail = ImGui::GetContentRegionAvail();
-  if (size.x <= 0) size.x = std::max(avail.x + size.x, 50.f);
-  if (size.y <= 0) size.y = std::max(avail.y + size.y, 50.f);
-  const ImVec2 origin = ImGui::GetCursorScreenPos();
-  ImGui::InvisibleButton("##plot", size);
-  const bool hovered = ImGui::IsItemHovered();
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-
-  const float font = ImGui::GetFontSize();
-  const float left = font * 4.0f, bottom = font * 1.6f, right = font * 0.6f;
-  const float top = (y_label && *y_label) ? font * 1.3f : font * 0.4f;
-  const ImVec2 a(origin.x + left, origin.y + top);
-  const ImVec2 b(origin.x + size.x - right, origin.y + size.y - bottom);
-  out.min = a;
-  out.max = b;
-  out.t0 = t0;
-  out.t1 = t1;
-  if (b.x - a.x < 10 || b.y - a.y < 10) {
-    ImGui::PopID();
-    return out;
-  }
-
-  // Y range over the visible samples.
-  double y0 = st.y_min, y1 = st.y_max;
+/// The y range: the state's, or (auto y) the visible samples' with 8 % room.
+void yRange(std::span<const PlotSeries> series, double t0, PlotState& st, double& y0, double& y1) {
+  y0 = st.y_min;
+  y1 = st.y_max;
   if (st.auto_y) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const auto& s : series) {
@@ -119,191 +105,291 @@ PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotSta
     st.y_max = y1;
   }
   if (!(y1 > y0)) y1 = y0 + 1;
-  out.y0 = y0;
-  out.y1 = y1;
-  auto X = [&](double t) { return static_cast<float>(a.x + (t - t0) / (t1 - t0) * (b.x - a.x)); };
-  auto Y = [&](double v) { return static_cast<float>(b.y - (v - y0) / (y1 - y0) * (b.y - a.y)); };
+}
 
-  const ImU32 bg = IM_COL32(22, 24, 28, 255), grid = IM_COL32(70, 74, 84, 255),
-              axis = IM_COL32(160, 164, 175, 255), text = IM_COL32(200, 204, 214, 255);
-  dl->AddRectFilled(a, b, bg);
+/// The legend: the y label, then a swatch and a name per live series and one entry for the
+/// reference run, flowed into rows across `width`. Lays out (draw false: returns the rows' height)
+/// or draws from `at`.
+float legend(ImDrawList* dl, std::span<const PlotSeries> series, const char* y_label, ImVec2 at,
+             float width, bool draw, PlotRect* rect) {
+  const float font = ImGui::GetFontSize(), lh = font + 2, gap = font * 0.8f;
+  float x = at.x, y = at.y, right = at.x;
+  auto place = [&](float w) {
+    if (x > at.x && x + w > at.x + width) {
+      x = at.x;
+      y += lh;
+    }
+    const float x0 = x;
+    x += w + gap;
+    right = std::max(right, x0 + w);
+    return x0;
+  };
+  if (y_label && *y_label) {
+    const float x0 = place(ImGui::CalcTextSize(y_label).x);
+    if (draw) dl->AddText(ImVec2(x0, y), kText, y_label);
+  }
+  bool ghosts = false;
+  for (const auto& s : series) {
+    if (s.ghost) {
+      ghosts = true;
+      continue;
+    }
+    const float x0 = place(font + 2 + ImGui::CalcTextSize(s.name).x);
+    if (!draw) continue;
+    dl->AddRectFilled(ImVec2(x0, y + 3), ImVec2(x0 + font - 4, y + font - 1), s.color);
+    dl->AddText(ImVec2(x0 + font + 2, y), s.visible ? kText : IM_COL32(110, 110, 110, 255), s.name);
+  }
+  if (ghosts) {
+    const float x0 = place(font + 2 + ImGui::CalcTextSize(kReference).x);
+    if (draw) {
+      const float ym = y + font * 0.5f;
+      dl->AddLine(ImVec2(x0, ym), ImVec2(x0 + 4, ym), kText, 1.5f);
+      dl->AddLine(ImVec2(x0 + 7, ym), ImVec2(x0 + font - 4, ym), kText, 1.5f);
+      dl->AddText(ImVec2(x0 + font + 2, y), kText, kReference);
+    }
+  }
+  const bool any = (y_label && *y_label) || !series.empty();
+  const float h = any ? y + lh - at.y : 0.0f;
+  if (rect) *rect = {at, ImVec2(right, at.y + h)};
+  return h;
+}
+
+/// Grid lines and tick labels of both axes, the zero line and the frame.
+void drawGrid(ImDrawList* dl, const Axes& ax) {
+  const float font = ImGui::GetFontSize();
+  const ImVec2 a = ax.a, b = ax.b;
+  const double t0 = ax.t0, t1 = ax.t1, y0 = ax.y0, y1 = ax.y1;
   char buf[32];
   // Y ticks.
   const double ys = niceStep(y1 - y0, std::max(2, static_cast<int>((b.y - a.y) / (font * 2.2f))));
   for (double v = std::ceil(y0 / ys) * ys; v <= y1 + 1e-12; v += ys) {
-    const float y = Y(v);
-    dl->AddLine(ImVec2(a.x, y), ImVec2(b.x, y), grid);
+    const float y = ax.Y(v);
+    dl->AddLine(ImVec2(a.x, y), ImVec2(b.x, y), kGrid);
     formatTick(buf, sizeof buf, v, ys);
     const ImVec2 ts = ImGui::CalcTextSize(buf);
-    dl->AddText(ImVec2(a.x - ts.x - 4, y - ts.y * 0.5f), text, buf);
+    dl->AddText(ImVec2(a.x - ts.x - 4, y - ts.y * 0.5f), kText, buf);
   }
   // Time ticks.
   const double xs = niceStep(t1 - t0, std::max(2, static_cast<int>((b.x - a.x) / (font * 5))));
   for (double t = std::ceil(t0 / xs) * xs; t <= t1 + 1e-12; t += xs) {
-    const float x = X(t);
-    dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), grid);
+    const float x = ax.X(t);
+    dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), kGrid);
     formatTick(buf, sizeof buf, t, xs);
     const ImVec2 ts = ImGui::CalcTextSize(buf);
-    dl->AddText(ImVec2(x - ts.x * 0.5f, b.y + 2), text, buf);
+    dl->AddText(ImVec2(x - ts.x * 0.5f, b.y + 2), kText, buf);
   }
-  if (y0 < 0 && y1 > 0) dl->AddLine(ImVec2(a.x, Y(0)), ImVec2(b.x, Y(0)), axis);
-  dl->AddRect(a, b, axis);
-  if (y_label && *y_label) dl->AddText(ImVec2(origin.x + 2, origin.y), text, y_label);
+  if (y0 < 0 && y1 > 0) dl->AddLine(ImVec2(a.x, ax.Y(0)), ImVec2(b.x, ax.Y(0)), kAxis);
+  dl->AddRect(a, b, kAxis);
+}
 
-  // Series: one min/max pair per pixel column keeps spikes (impacts) visible at any density.
-  dl->PushClipRect(a, b, true);
-  const int columns = std::max(1, static_cast<int>(b.x - a.x));
+/// A polyline in dashes of `on` pixels with `off` pixel gaps (a reference run's line).
+void dashedPolyline(ImDrawList* dl, const ImVector<ImVec2>& pts, ImU32 col, float thickness) {
+  constexpr float on = 7, off = 4;
+  float phase = 0;  // distance into the present dash period
+  for (int i = 1; i < pts.Size; ++i) {
+    ImVec2 p = pts[i - 1];
+    const ImVec2 q = pts[i];
+    float len = std::hypot(q.x - p.x, q.y - p.y);
+    const float ux = len > 0 ? (q.x - p.x) / len : 0, uy = len > 0 ? (q.y - p.y) / len : 0;
+    while (len > 0) {
+      const bool drawing = phase < on;
+      const float step = std::min(len, drawing ? on - phase : on + off - phase);
+      const ImVec2 e(p.x + ux * step, p.y + uy * step);
+      if (drawing) dl->AddLine(p, e, col, thickness);
+      p = e;
+      len -= step;
+      phase = std::fmod(phase + step, on + off);
+    }
+  }
+}
+
+void strokeSeries(ImDrawList* dl, const PlotSeries& s, const ImVector<ImVec2>& pts, float width) {
+  if (pts.Size < 2) return;
+  if (s.ghost) {
+    dashedPolyline(dl, pts, s.color, width);
+  } else {
+    dl->AddPolyline(pts.Data, pts.Size, s.color, ImDrawFlags_None, width);
+  }
+}
+
+/// A held signal: horizontal runs joined by vertical edges where the value changes; a live trace
+/// holds to now, a reference's ends where its run ended.
+int drawStep(ImDrawList* dl, const PlotSeries& s, const Axes& ax, double t_last,
+             ImVector<ImVec2>& pts) {
+  pts.resize(0);
+  double v_prev = 0;
+  bool first = true;
+  for (int i = std::max(lowerBound(s, ax.t0) - 1, 0); i < s.count; ++i) {
+    const double t = s.time(s.user, i), v = s.value(s.user, i);
+    if (!std::isfinite(v) || !std::isfinite(t)) continue;
+    if (first || v != v_prev) {
+      if (!first) pts.push_back(ImVec2(ax.X(t), ax.Y(v_prev)));
+      pts.push_back(ImVec2(ax.X(t), ax.Y(v)));
+      v_prev = v;
+      first = false;
+    }
+    if (t > ax.t1) break;
+  }
+  if (!first) {
+    const double t_end = s.ghost ? s.time(s.user, s.count - 1) : t_last;
+    pts.push_back(ImVec2(ax.X(std::min(ax.t1, t_end)), ax.Y(v_prev)));
+  }
+  strokeSeries(dl, s, pts, 2.0f);
+  return pts.Size;
+}
+
+/// A sampled signal: one min/max pair per pixel column keeps spikes (impacts) visible at any
+/// density.
+int drawMinMax(ImDrawList* dl, const PlotSeries& s, const Axes& ax, ImVector<ImVec2>& pts) {
+  pts.resize(0);
+  const int columns = std::max(1, static_cast<int>(ax.b.x - ax.a.x));
+  int col = -1;
+  double vmin = 0, vmax = 0, tcol = 0;
+  bool min_first = true;
+  auto flush = [&]() {
+    if (col < 0) return;
+    const float x = ax.X(tcol);
+    const double first = min_first ? vmin : vmax, second = min_first ? vmax : vmin;
+    pts.push_back(ImVec2(x, ax.Y(first)));
+    if (vmin != vmax) pts.push_back(ImVec2(x, ax.Y(second)));
+  };
+  for (int i = std::max(lowerBound(s, ax.t0) - 1, 0); i < s.count; ++i) {
+    const double t = s.time(s.user, i);
+    const double v = s.value(s.user, i);
+    if (!std::isfinite(v) || !std::isfinite(t)) continue;
+    const int c = static_cast<int>(std::floor((t - ax.t0) / (ax.t1 - ax.t0) * columns));
+    if (c != col) {
+      flush();
+      col = c;
+      vmin = vmax = v;
+      tcol = t;
+      min_first = true;
+    } else {
+      if (v < vmin) {
+        vmin = v;
+        min_first = false;
+      }
+      vmax = std::max(vmax, v);
+    }
+    if (t > ax.t1) break;
+  }
+  flush();
+  strokeSeries(dl, s, pts, 1.5f);
+  return pts.Size;
+}
+
+/// Markers: a vertical line per event in the window. Labels sit in lanes up from the bottom: each
+/// goes into the lowest lane where it clears the labels already there, and a label with no lane
+/// free (the lanes fill at most half the plot's height) is not drawn; its line is, and the hover
+/// read-out names it. So no label ever overlaps another.
+void drawMarkers(ImDrawList* dl, std::span<const PlotMarker> markers, const Axes& ax, bool labels,
+                 PlotFrame& out) {
+  const float lane_h = ImGui::GetFontSize() + 3;
+  const int lanes = std::max(1, static_cast<int>((ax.b.y - ax.a.y) * 0.5f / lane_h));
+  std::vector<float> lane_right(static_cast<std::size_t>(lanes), -1e9f);
+  for (const PlotMarker& mk : markers) {
+    if (!(mk.t >= ax.t0 && mk.t <= ax.t1)) continue;
+    const float x = ax.X(mk.t);
+    dl->AddLine(ImVec2(x, ax.a.y), ImVec2(x, ax.b.y), mk.color, 1.5f);
+    if (!labels || !mk.label || !*mk.label) continue;
+    const ImVec2 ts = ImGui::CalcTextSize(mk.label);
+    const float lx = std::max(ax.a.x + 2, std::min(x + 3, ax.b.x - ts.x - 2));
+    int lane = 0;
+    while (lane < lanes && lane_right[static_cast<std::size_t>(lane)] + 4 > lx) ++lane;
+    if (lane == lanes) {
+      ++out.labels_hidden;
+      continue;
+    }
+    lane_right[static_cast<std::size_t>(lane)] = lx + ts.x;
+    const float ly = ax.b.y - lane_h * static_cast<float>(lane + 1);
+    const PlotRect r{ImVec2(lx - 1, ly - 1), ImVec2(lx + ts.x + 1, ly + ts.y + 1)};
+    dl->AddRectFilled(r.min, r.max, IM_COL32(10, 12, 16, 210));
+    dl->AddText(ImVec2(lx, ly), mk.color, mk.label);
+    out.labels.push_back(r);
+  }
+}
+
+/// Hover read-out: a vertical line, the value of every series at the nearest sample, and the
+/// markers within a few pixels.
+void hoverReadout(ImDrawList* dl, std::span<const PlotSeries> series,
+                  std::span<const PlotMarker> markers, const Axes& ax, PlotState& st) {
+  const ImVec2 m = ImGui::GetIO().MousePos;
+  if (!(m.x >= ax.a.x && m.x <= ax.b.x && m.y >= ax.a.y && m.y <= ax.b.y)) return;
+  const double t = ax.t0 + (m.x - ax.a.x) / (ax.b.x - ax.a.x) * (ax.t1 - ax.t0);
+  st.hovered = true;
+  st.hover_t = t;
+  dl->AddLine(ImVec2(m.x, ax.a.y), ImVec2(m.x, ax.b.y), IM_COL32(255, 255, 255, 160));
+  ImGui::BeginTooltip();
+  ImGui::Text("t = %.3f s", t);
+  for (const auto& s : series) {
+    if (!usable(s) || !s.visible) continue;
+    int i = std::clamp(lowerBound(s, t), 0, s.count - 1);
+    if (i > 0 && std::abs(s.time(s.user, i - 1) - t) < std::abs(s.time(s.user, i) - t)) --i;
+    const double v = s.value(s.user, i);
+    dl->AddCircleFilled(ImVec2(ax.X(s.time(s.user, i)), ax.Y(v)), 3.f, s.color);
+    ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(s.color), "%s: %.4g", s.name, v);
+  }
+  for (const PlotMarker& mk : markers)
+    if (mk.label && *mk.label && std::abs(ax.X(mk.t) - m.x) <= 4)
+      ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(mk.color), "%s at %.3f s", mk.label, mk.t);
+  ImGui::EndTooltip();
+}
+
+}  // namespace
+
+PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotState& st, ImVec2 size,
+                     const char* y_label, bool show_toolbar, std::span<const PlotMarker> markers,
+                     bool marker_labels) {
+  PlotFrame out;
+  ImGui::PushID(id);
+  const double t_last = lastTime(series);
+  if (show_toolbar) toolbar(st, t_last);
+  Axes ax;
+  ax.t1 = st.paused ? st.paused_end : t_last;
+  ax.t0 = ax.t1 - st.window_s;
+
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  if (size.x <= 0) size.x = std::max(avail.x + size.x, 50.f);
+  if (size.y <= 0) size.y = std::max(avail.y + size.y, 50.f);
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("##plot", size);
+  const bool hovered = ImGui::IsItemHovered();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+
+  const float font = ImGui::GetFontSize();
+  const float left = font * 4.0f, bottom = font * 1.6f, right = font * 0.6f;
+  // The legend takes the rows it needs above the data area.
+  const ImVec2 legend_at(origin.x + 2, origin.y + 1);
+  const float legend_w = size.x - right - 2;
+  const float top = legend(dl, series, y_label, legend_at, legend_w, false, nullptr) + 3;
+  ax.a = ImVec2(origin.x + left, origin.y + top);
+  ax.b = ImVec2(origin.x + size.x - right, origin.y + size.y - bottom);
+  out.min = ax.a;
+  out.max = ax.b;
+  out.t0 = ax.t0;
+  out.t1 = ax.t1;
+  if (ax.b.x - ax.a.x < 10 || ax.b.y - ax.a.y < 10) {
+    ImGui::PopID();
+    return out;
+  }
+  yRange(series, ax.t0, st, ax.y0, ax.y1);
+  out.y0 = ax.y0;
+  out.y1 = ax.y1;
+
+  dl->AddRectFilled(ax.a, ax.b, kBg);
+  drawGrid(dl, ax);
+  legend(dl, series, y_label, legend_at, legend_w, true, &out.legend);
+  dl->PushClipRect(ax.a, ax.b, true);
   ImVector<ImVec2> pts;
   for (const auto& s : series) {
     if (!usable(s) || !s.visible) continue;
-    pts.resize(0);
-    const int i0 = std::max(lowerBound(s, t0) - 1, 0);
-    if (s.step) {
-      // A held signal: horizontal runs joined by vertical edges where the value changes.
-      double v_prev = 0;
-      bool first = true;
-      for (int i = i0; i < s.count; ++i) {
-        const double t = s.time(s.user, i), v = s.value(s.user, i);
-        if (!std::isfinite(v) || !std::isfinite(t)) continue;
-        if (first || v != v_prev) {
-          if (!first) pts.push_back(ImVec2(X(t), Y(v_prev)));
-          pts.push_back(ImVec2(X(t), Y(v)));
-          v_prev = v;
-          first = false;
-        }
-        if (t > t1) break;
-      }
-      if (!first) {
-        // A live trace holds to now; a reference's ends where its run ended.
-        const double t_end = s.ghost ? s.time(s.user, s.count - 1) : t_last;
-        pts.push_back(ImVec2(X(std::min(t1, t_end)), Y(v_prev)));
-      }
-      if (pts.Size >= 2)
-        dl->AddPolyline(pts.Data, pts.Size, s.color, ImDrawFlags_None, s.ghost ? 1.5f : 2.0f);
-      out.points_drawn += pts.Size;
-      continue;
-    }
-    int col = -1;
-    double vmin = 0, vmax = 0, tcol = 0;
-    bool min_first = true;
-    auto flush = [&]() {
-      if (col < 0) return;
-      const float x = X(tcol);
-      if (vmin == vmax) {
-        pts.push_back(ImVec2(x, Y(vmin)));
-      } else if (min_first) {
-        pts.push_back(ImVec2(x, Y(vmin)));
-        pts.push_back(ImVec2(x, Y(vmax)));
-      } else {
-        pts.push_back(ImVec2(x, Y(vmax)));
-        pts.push_back(ImVec2(x, Y(vmin)));
-      }
-    };
-    for (int i = i0; i < s.count; ++i) {
-      const double t = s.time(s.user, i);
-      const double v = s.value(s.user, i);
-      if (!std::isfinite(v) || !std::isfinite(t)) continue;
-      const int c = static_cast<int>(std::floor((t - t0) / (t1 - t0) * columns));
-      if (c != col) {
-        flush();
-        col = c;
-        vmin = vmax = v;
-        tcol = t;
-        min_first = true;
-      } else {
-        if (v < vmin) {
-          vmin = v;
-          min_first = false;
-        }
-        vmax = std::max(vmax, v);
-      }
-      if (t > t1) break;
-    }
-    flush();
-    if (pts.Size >= 2)
-      dl->AddPolyline(pts.Data, pts.Size, s.color, ImDrawFlags_None, s.ghost ? 1.0f : 1.5f);
-    out.points_drawn += pts.Size;
+    out.points_drawn += s.step ? drawStep(dl, s, ax, t_last, pts) : drawMinMax(dl, s, ax, pts);
   }
-  // Markers: a vertical line per event in the window, labelled at the bottom; a label that
-  // would overlap the previous one goes one row up.
-  float prev_right = -1e9f;
-  int row = 0;
-  for (const PlotMarker& mk : markers) {
-    if (!(mk.t >= t0 && mk.t <= t1)) continue;
-    const float x = X(mk.t);
-    dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), mk.color, 1.5f);
-    if (marker_labels && mk.label && *mk.label) {
-      const ImVec2 ts = ImGui::CalcTextSize(mk.label);
-      const float lx = std::min(x + 3, b.x - ts.x - 2);
-      row = lx < prev_right + 4 ? (row + 1) % 3 : 0;
-      prev_right = std::max(prev_right, lx + ts.x);
-      if (row == 0) prev_right = lx + ts.x;
-      const float ly = b.y - (ts.y + 2) * static_cast<float>(row + 1);
-      dl->AddRectFilled(ImVec2(lx - 1, ly - 1), ImVec2(lx + ts.x + 1, ly + ts.y + 1),
-                        IM_COL32(10, 12, 16, 190));
-      dl->AddText(ImVec2(lx, ly), mk.color, mk.label);
-    }
-  }
+  drawMarkers(dl, markers, ax, marker_labels, out);
   dl->PopClipRect();
 
-  // Legend, top-left inside the data area.
-  {
-    float x = a.x + 6, y = a.y + 4;
-    constexpr const char* kReference = "reference (dim)";
-    float w = 0;
-    int n = 0;
-    bool ghosts = false;
-    for (const auto& s : series) {
-      if (s.ghost) {
-        ghosts = true;
-        continue;
-      }
-      w = std::max(w, ImGui::CalcTextSize(s.name).x);
-      ++n;
-    }
-    if (ghosts) {
-      w = std::max(w, ImGui::CalcTextSize(kReference).x);
-      ++n;
-    }
-    const float lh = font + 2;
-    dl->AddRectFilled(ImVec2(x - 3, y - 2),
-                      ImVec2(x + w + font + 10, y + lh * static_cast<float>(n) + 2),
-                      IM_COL32(10, 12, 16, 200), 3.f);
-    for (const auto& s : series) {
-      if (s.ghost) continue;
-      dl->AddRectFilled(ImVec2(x, y + 3), ImVec2(x + font - 4, y + font - 1), s.color);
-      dl->AddText(ImVec2(x + font + 2, y), s.visible ? text : IM_COL32(110, 110, 110, 255), s.name);
-      y += lh;
-    }
-    if (ghosts) {
-      const float ym = y + font * 0.5f;
-      dl->AddLine(ImVec2(x, ym), ImVec2(x + font - 4, ym), IM_COL32(200, 204, 214, 110), 1.0f);
-      dl->AddText(ImVec2(x + font + 2, y), IM_COL32(150, 150, 150, 255), kReference);
-    }
-  }
-
-  // Hover read-out: vertical line and the value of every series at the nearest sample.
   st.hovered = false;
-  if (hovered) {
-    const ImVec2 m = ImGui::GetIO().MousePos;
-    if (m.x >= a.x && m.x <= b.x && m.y >= a.y && m.y <= b.y) {
-      const double t = t0 + (m.x - a.x) / (b.x - a.x) * (t1 - t0);
-      st.hovered = true;
-      st.hover_t = t;
-      dl->AddLine(ImVec2(m.x, a.y), ImVec2(m.x, b.y), IM_COL32(255, 255, 255, 160));
-      ImGui::BeginTooltip();
-      ImGui::Text("t = %.3f s", t);
-      for (const auto& s : series) {
-        if (!usable(s) || !s.visible) continue;
-        int i = std::clamp(lowerBound(s, t), 0, s.count - 1);
-        if (i > 0 && std::abs(s.time(s.user, i - 1) - t) < std::abs(s.time(s.user, i) - t)) --i;
-        const double v = s.value(s.user, i);
-        dl->AddCircleFilled(ImVec2(X(s.time(s.user, i)), Y(v)), 3.f, s.color);
-        ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(s.color), "%s: %.4g", s.name, v);
-      }
-      ImGui::EndTooltip();
-    }
-  }
+  if (hovered) hoverReadout(dl, series, markers, ax, st);
   ImGui::PopID();
   return out;
 }

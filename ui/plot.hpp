@@ -1,10 +1,13 @@
 // Multi-series scrolling plot drawn with ImDrawList (core ImGui 1.86 has only single-series
-// PlotLines): axes with tick labels, legend, coloured series, time window, pause, hover read-out.
+// PlotLines): axes with tick labels, a legend above the data (never over it), coloured series, a
+// reference run dashed under the live lines, event markers whose labels never overlap, time
+// window, pause, hover read-out.
 #pragma once
 
 #include <imgui.h>
 
 #include <span>
+#include <vector>
 
 namespace forcelab::ui {
 
@@ -19,8 +22,8 @@ struct PlotSeries {
   double (*value)(const void* user, int i) = nullptr;
   bool visible = true;
   bool step = false;  // draw as a step trace (a signal that holds its value: SHybrid)
-  /// A reference run's line: drawn thinner, does not move the time axis (a longer reference does
-  /// not push the live run off the plot), one "reference" entry in the legend for all of them.
+  /// A reference run's line: dashed, does not move the time axis (a longer reference does not
+  /// push the live run off the plot), one "reference" entry in the legend for all of them.
   bool ghost = false;
 };
 
@@ -44,11 +47,19 @@ struct PlotState {
   double hover_t = 0.0;
 };
 
+/// A rectangle in ImGui display coordinates.
+struct PlotRect {
+  ImVec2 min{0, 0}, max{0, 0};
+};
+
 /// Result of one draw (pixel rectangle of the data area, time range shown).
 struct PlotFrame {
   ImVec2 min{0, 0}, max{0, 0};
   double t0 = 0, t1 = 0, y0 = 0, y1 = 0;
   int points_drawn = 0;
+  PlotRect legend;               // where the legend was drawn (above the data area)
+  std::vector<PlotRect> labels;  // the marker labels drawn (none overlaps another)
+  int labels_hidden = 0;         // labels with no room left (their lines are drawn)
 };
 
 /// "Nice" tick step (1, 2 or 5 times a power of ten) giving at most about `max_ticks` ticks.

@@ -465,10 +465,10 @@ namespace {
 
 /// The fraction of the columns of the right half of `f`'s data area where, within 2 rows of `level`
 /// (a value on the y axis), a pixel shows `col` blended over the plot background at a fraction in
-/// [0.15, 0.6] (within 12 of the segment bg -> col, Euclidean, 0-255). A ghost line (alpha
-/// kGhostAlpha / 255 = 0.43, 1 px, anti-aliased over at most 2 rows) puts its brightest pixel at
-/// 0.2 - 0.43; a live line is drawn at full colour (fraction near 1) and lies elsewhere; the levels
-/// are off the grid.
+/// [0.4, 0.95] (within 16 of the segment bg -> col, Euclidean, 0-255). A reference line (alpha
+/// kGhostAlpha / 255 = 0.78, 1.5 px, anti-aliased over 2-3 rows) puts its brightest pixel at 0.5 -
+/// 0.78, in dashes of 7 px with 4 px gaps: 7/11 = 64 % of the columns at most. A live line is
+/// drawn at full colour (fraction near 1) and lies elsewhere; the levels are off the grid.
 double ghostColumns(const OffscreenRenderer& off, const PlotFrame& f, ImU32 col, double level) {
   const double bg[3] = {22, 24, 28};  // the plot's background (ui/plot.cpp)
   const double c[3] = {static_cast<double>((col >> IM_COL32_R_SHIFT) & 0xFF) - bg[0],
@@ -489,16 +489,16 @@ double ghostColumns(const OffscreenRenderer& off, const PlotFrame& f, ImU32 col,
       }
       double r2 = 0;
       for (int i = 0; i < 3; ++i) r2 += (d[i] - k * c[i]) * (d[i] - k * c[i]);
-      hit = k >= 0.15 && k <= 0.6 && r2 < 12.0 * 12.0;
+      hit = k >= 0.4 && k <= 0.95 && r2 < 16.0 * 16.0;
     }
     n += hit ? 1 : 0;
   }
   return cols > 0 ? static_cast<double>(n) / cols : 0.0;
 }
 
-// Issue 9: a reference run is drawn as ghost lines under the live ones, in the live colours
-// dimmed; a reference longer than the live run does not move the time axis; clearing it removes
-// the lines.
+// Issue 9: a reference run is drawn as ghost lines under the live ones, in the live colours,
+// dashed (issue 18: dimmed to 110/255 they were too faint to read); a reference longer than the
+// live run does not move the time axis; clearing it removes the lines.
 TEST(OffscreenReference, AReferenceRunIsDrawnDimUnderTheLiveLinesAndClears) {
   OffscreenRenderer off;
   std::string err;
@@ -541,14 +541,14 @@ TEST(OffscreenReference, AReferenceRunIsDrawnDimUnderTheLiveLinesAndClears) {
   ASSERT_TRUE(off.render(world.scene, snap, m, req, err)) << err;
   // The time axis follows the live run (its last sample at 1499 / 300 s), not the reference.
   EXPECT_NEAR(m.last_force_plot.t1, 1499 / 300.0, 1e-9);
-  // A line across the plot shows in most columns (the legend and hover read-out aside: > 70 %);
-  // without it, hardly any pixel of that blend is on its rows (< 10 %: stray anti-aliasing).
+  // A dashed line across the plot shows in over half the columns (its dashes cover 64 %); without
+  // it, hardly any pixel of that blend is on its rows (< 10 %: stray anti-aliasing).
   const std::pair<ImU32, double> levels[] = {
       {kColRefForc, -25}, {kColMezForc, -35}, {kColFilterForc, -45}, {kColTrueForc, -55}};
   for (const auto& [c, v] : levels)
-    EXPECT_GT(ghostColumns(off, m.last_force_plot, c, v), 0.7) << std::hex << c;
-  EXPECT_GT(ghostColumns(off, m.last_fdot_plot, kColFdot, -30), 0.7);
-  EXPECT_GT(ghostColumns(off, m.last_motion_plot, kColMezP, -0.8), 0.7);
+    EXPECT_GT(ghostColumns(off, m.last_force_plot, c, v), 0.5) << std::hex << c;
+  EXPECT_GT(ghostColumns(off, m.last_fdot_plot, kColFdot, -30), 0.5);
+  EXPECT_GT(ghostColumns(off, m.last_motion_plot, kColMezP, -0.8), 0.5);
   // The live lines are still drawn in full colour over them.
   EXPECT_GT(seriesPixels(off, m.last_force_plot, kColMezForc), 50);
   EXPECT_FALSE(req.any());
@@ -559,6 +559,39 @@ TEST(OffscreenReference, AReferenceRunIsDrawnDimUnderTheLiveLinesAndClears) {
     EXPECT_LT(ghostColumns(off, m.last_force_plot, c, v), 0.1) << std::hex << c;
   EXPECT_LT(ghostColumns(off, m.last_fdot_plot, kColFdot, -30), 0.1);
   EXPECT_LT(ghostColumns(off, m.last_motion_plot, kColMezP, -0.8), 0.1);
+}
+
+}  // namespace
+}  // namespace forcelab::ui
+
+namespace forcelab::ui {
+namespace {
+
+/// WCAG 2's relative luminance of an sRGB colour (0-255 channels).
+double luminance(double r, double g, double b) {
+  auto lin = [](double c) {
+    c /= 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  };
+  return 0.2126 * lin(r) + 0.7152 * lin(g) + 0.0722 * lin(b);
+}
+
+// Issue 18: the reference run drawn with enough contrast to read. Every series colour at the
+// reference's alpha over the plots' background has a contrast ratio of at least 3:1 (WCAG 2.1's
+// minimum for graphical objects, 1.4.11); at the old alpha (110) MezForc had 1.9:1.
+TEST(PlotColours, TheReferenceRunKeepsAContrastOfThreeToOne) {
+  const double bg[3] = {22, 24, 28};  // the plots' background (ui/plot.cpp)
+  const double l_bg = luminance(bg[0], bg[1], bg[2]);
+  const double a = kGhostAlpha / 255.0;
+  for (ImU32 c : {kColRefForc, kColMezForc, kColFilterForc, kColFdot, kColMezXVel, kColMezP,
+                  kColTrueForc, kColSHybrid}) {
+    const double ch[3] = {static_cast<double>((c >> IM_COL32_R_SHIFT) & 0xFF),
+                          static_cast<double>((c >> IM_COL32_G_SHIFT) & 0xFF),
+                          static_cast<double>((c >> IM_COL32_B_SHIFT) & 0xFF)};
+    const double l = luminance(bg[0] + a * (ch[0] - bg[0]), bg[1] + a * (ch[1] - bg[1]),
+                               bg[2] + a * (ch[2] - bg[2]));
+    EXPECT_GE((l + 0.05) / (l_bg + 0.05), 3.0) << std::hex << c;
+  }
 }
 
 }  // namespace
