@@ -56,8 +56,8 @@ FrameLayout FrameRenderer::draw(const Scene& scene, const Snapshot& snap, UiMode
     io.DisplaySize = ImVec2(static_cast<float>(fb_w), static_cast<float>(fb_h));
   }
   if (!(io.DeltaTime > 0)) io.DeltaTime = 1.0f / 60.0f;
-  const FrameLayout layout =
-      computeLayout(static_cast<int>(io.DisplaySize.x), static_cast<int>(io.DisplaySize.y));
+  const FrameLayout layout = computeLayout(static_cast<int>(io.DisplaySize.x),
+                                           static_cast<int>(io.DisplaySize.y), model.layout);
   ImGui::NewFrame();
   drawPanels(model, layout, req);
   ImGui::Render();

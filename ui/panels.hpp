@@ -1,6 +1,7 @@
 // The ImGui panels, driven by plain data. The app fills a UiModel from its snapshot and telemetry
-// each frame, calls drawPanels(), and applies the returned UiRequests through its request queue.
-// Nothing here talks to the control thread.
+// each frame, calls drawPanels(), and applies the commands it returns (ui/commands.hpp): actions
+// for the arm through its request queue, the desktop's own requests itself. Nothing here talks to
+// the control thread.
 #pragma once
 
 #include <imgui.h>
@@ -15,6 +16,7 @@
 #include "control/model/types.hpp"
 #include "control/strategies/params.hpp"
 #include "ui/charts.hpp"
+#include "ui/commands.hpp"
 #include "ui/plot.hpp"
 #include "ui/snapshot.hpp"
 
@@ -102,7 +104,7 @@ struct InputStatus {
   std::string name;                                 // device name
   std::array<double, 6> raw{};                      // the pad's axes before dead zone and mapping
   std::array<double, control::kAxes> deflection{};  // after dead zone and mapping, [-1, 1]
-  std::vector<MappingLine> axes, actions;           // the mapping, as tables
+  std::vector<MappingLine> axes, actions;           // the mapping, as tables (axes: one per term)
   bool rumble_available = false, rumble_enabled = true;
   double rumble = 0;  // present intensity, 0..1
 };
@@ -147,6 +149,34 @@ struct EventMark {
 struct WidgetRect {
   std::string id;  // "strategy:pi", "button:pause", "button:zero sensor", "checkbox:record", ...
   ImVec2 min, max;
+  std::string text;   // what a value field shows ("z 200"), else empty
+  bool shown = true;  // its centre is on screen (false: scrolled out of the left column)
+};
+
+/// Text the last frame cut off: an item reaching past its window's or column's clip rectangle,
+/// or a label wider than the frame it was drawn in (ui/widgets.hpp audits every text it draws).
+struct ClippedText {
+  std::string what;  // the text, or the widget's id
+  ImVec2 min, max;   // the item's rectangle
+  float over = 0;    // pixels cut
+};
+
+/// The window's layout, as the user set it with the splitters (kept between sessions by the app).
+struct LayoutPrefs {
+  float left_width = 0;        // px of the left column; 0: 28 % of the window (300-400 px)
+  float plot_fraction = 0.6f;  // of the height right of the column: the plots, below the 3-D view
+  static constexpr float kMinPlotFraction = 0.2f, kMaxPlotFraction = 0.9f;
+  static constexpr float kMinLeftWidth = 240, kMaxLeftFraction = 0.5f;  // of the window's width
+  bool operator==(const LayoutPrefs&) const = default;
+};
+
+/// A gain being edited: the field's value while the mouse drags it (or the keyboard types into
+/// it), shown instead of the running value; one act::Gains is sent when the gesture ends.
+struct GainEdit {
+  int param = -1;  // index in the strategy's params; -1: none
+  int axis = -1;   // the value dragged
+  control::GainValue value;
+  int hold_frames = 0;  // after the release: frames to keep showing `value` until it runs
 };
 
 /// Everything the panels show. Plain data; the UI-side state at the bottom persists across frames
@@ -155,6 +185,8 @@ struct UiModel {
   // strategy
   std::vector<StrategyEntry> strategies;
   std::string active;             // type of the running strategy
+  int active_type = -1;           // its index in control::strategies()
+  std::uint32_t instance = 0;     // which run of it (a gain change names it: act::Gains)
   control::ParamValues gains;     // its values, indexed like its params
   control::ParamValues defaults;  // its defaults on this arm (joint-inertia scaled ones filled in)
   int joints = 6;                 // of the arm: gains of bigger arms (ParamSpec::min_joints) hide
@@ -163,7 +195,9 @@ struct UiModel {
   std::array<bool, control::kAxes> force_axes{};  // axes configured for force control
   double to_force = 2.0, from_force = 1.0;        // N, switching thresholds
   bool bidirectional = true;
-  control::Vec6 f_m = control::Vec6::Zero();  // current MezForc, task frame
+  std::array<double, 2> threshold_edit{2.0, 1.0};  // UI side: the fields while one is held
+  int threshold_held = -1;                         // which (-1: none)
+  control::Vec6 f_m = control::Vec6::Zero();       // current MezForc, task frame
   bool contact = false;
   // telemetry for plots
   SampleRing history;
@@ -175,7 +209,6 @@ struct UiModel {
   std::string metrics_note;   // what the live column covers
   std::string previous_name;  // the run kept from before the last reset/load/replay ("": none)
   std::string replay_choice;  // the strategy "replay" runs the session with ("": the active one)
-  std::string replay_source;  // what "replay" replays (the session so far, or the file's script)
   std::vector<std::string> internal_names;  // of the running strategy (the internals plot)
   // timing (the paper's Figure 3, live)
   std::vector<TimingRow> timing;
@@ -197,7 +230,8 @@ struct UiModel {
   float left_scroll = -1;  // set >= 0 to scroll the left column there on the next frame
   float left_scroll_now = 0, left_scroll_max = 0;  // the left column's scroll, last frame
   std::string scenario_edit;                       // text field of "load scenario"
-  std::string export_edit = "log.csv";
+  std::string output_dir;  // absolute: where a relative export or session name is written
+  std::string export_edit = "export.csv";
   std::string session_edit = "session.yaml";
   std::string reference_edit;
   /// A sweep's stability map (results.csv opened in the Compare panel or by --sweep-results):
@@ -207,50 +241,17 @@ struct UiModel {
   std::vector<std::string> sweep_cells;  // [row * columns + col]: what a hover on the cell says
   std::string sweep_edit;
   bool sweep_window = true;  // the map's window is shown
-  PlotFrame last_force_plot, last_fdot_plot, last_motion_plot, last_mode_plot;  // where drawn
+  PlotFrame last_force_plot, last_fdot_plot, last_motion_plot, last_mode_plot,
+      last_internals_plot;  // where drawn
+  GainEdit gain_edit;
+  LayoutPrefs layout;
   /// Visible interactive widgets of the last frame: lets tests and scripted GUI drivers (SDL
   /// mouse events under Xvfb) click through the real request path.
   std::vector<WidgetRect> widgets;
-};
-
-struct GainChange {
-  std::string name;          // parameter name (paper's symbol)
-  control::GainValue value;  // per axis, joint or one; already inside the spec's [min, max]
-};
-
-/// What the user asked for during one frame. The app applies these through its request queue.
-struct UiRequests {
-  std::optional<std::string> switch_strategy;  // type name
-  std::vector<GainChange> gains;               // live edits of the active strategy
-  std::optional<bool> set_bidirectional;
-  std::optional<std::array<double, 2>> set_thresholds;  // {to_force, from_force}, N
-  bool zero_sensor = false;
-  std::optional<bool> set_paused;  // true pause, false resume
-  bool single_step = false;
-  bool reset = false;
-  std::optional<bool> set_recording;
-  std::optional<std::string> load_scenario;   // path
-  std::optional<std::string> export_log;      // CSV path
-  bool reset_view = false;                    // handled by the renderer's owner
-  bool play_script = false;                   // the scenario's input script, from now
-  bool clear_stop = false;                    // end a safety stop (bumpless)
-  std::optional<bool> set_rumble;             // rumble on / off
-  std::optional<std::string> save_session;    // write the session as a scenario (path)
-  std::optional<std::string> load_reference;  // a log.csv as the reference run
-  bool previous_reference = false;            // the previous run (before the last reset/load)
-  bool clear_reference = false;
-  std::optional<std::string> replay_with;             // replay the session with this strategy
-  std::optional<std::string> open_sweep;              // a sweep's results.csv (or its folder)
-  std::optional<std::array<int, 2>> load_sweep_cell;  // {col, row} of the map: load its point
-
-  bool any() const {
-    return switch_strategy || !gains.empty() || set_bidirectional || set_thresholds ||
-           zero_sensor || set_paused || single_step || reset || set_recording || load_scenario ||
-           export_log || reset_view || play_script || clear_stop || set_rumble || save_session ||
-           load_reference || previous_reference || clear_reference || replay_with || open_sweep ||
-           load_sweep_cell;
-  }
-  void clear() { *this = UiRequests{}; }
+  /// Text the last frame cut off (none, at 1024x700 and up: tests/ui check it), and how many
+  /// tooltips it showed.
+  std::vector<ClippedText> clipped;
+  int tooltips = 0;
 };
 
 /// Copies what a Snapshot knows into the model: active controller, SHybrid modes, MezForc,
@@ -258,18 +259,27 @@ struct UiRequests {
 /// state and telemetry.)
 void updateFromSnapshot(UiModel& m, const Snapshot& snap);
 
-/// Screen layout shared by the window and the offscreen path (pixels, top-left origin).
+/// Screen layout shared by the window and the offscreen path (pixels, top-left origin): the left
+/// column, and right of it the 3-D view above the plots, with a splitter on each boundary.
 struct FrameLayout {
   ImVec2 control_pos, control_size;  // left column: strategy, gains, hybrid, run, input, timing
   ImVec2 plot_pos, plot_size;        // bottom: the plots
   int view_x = 0, view_y = 0, view_w = 1, view_h = 1;  // the 3-D view
+  float width = 1, height = 1;                         // the window
 };
-FrameLayout computeLayout(int width, int height);
+FrameLayout computeLayout(int width, int height, const LayoutPrefs& prefs = {});
 
-/// The widget of the last frame with that id, or nullptr.
+/// The running strategy's entry (m.active), or nullptr.
+const StrategyEntry* activeEntry(const UiModel& m);
+
+/// The widget of the last frame with that id whose centre was on screen, or nullptr.
 const WidgetRect* findWidget(const UiModel& m, std::string_view id);
+/// The widget of the last frame with that id, on screen or scrolled out (where it would be), or
+/// nullptr.
+const WidgetRect* findAnyWidget(const UiModel& m, std::string_view id);
 
-/// Draws every panel (between ImGui::NewFrame and ImGui::Render); appends to `req`.
+/// Draws every panel and the splitters (between ImGui::NewFrame and ImGui::Render); appends to
+/// `req`. A splitter dragged this frame changes model.layout (the next frame's layout).
 void drawPanels(UiModel& model, const FrameLayout& layout, UiRequests& req);
 
 // The individual panels (each inside the current ImGui window).
@@ -278,7 +288,7 @@ void gainsPanel(UiModel& m, UiRequests& req);
 void hybridPanel(UiModel& m, UiRequests& req);
 void runPanel(UiModel& m, UiRequests& req);
 void inputPanel(UiModel& m, UiRequests& req);
-void timingPanel(const UiModel& m);
+void timingPanel(UiModel& m);
 void comparePanel(UiModel& m, UiRequests& req);
 /// The stability map's window (when a sweep is open): hover a cell for its runs, click to load.
 void sweepWindow(UiModel& m, UiRequests& req);

@@ -251,7 +251,6 @@ void Window::frame(const Scene& scene, const Snapshot& snap, UiModel& model, UiR
   int fw = 0, fh = 0;
   drawableSize(fw, fh);
   layout_ = frame_.draw(scene, snap, model, req, fw, fh);
-  if (req.reset_view) frame_.scene().camera().reset();
   if (capture_ && fw > 0 && fh > 0) {
     const GlApi& gl = frame_.gl();
     std::vector<std::uint8_t> raw(static_cast<size_t>(fw) * static_cast<size_t>(fh) * 4);

@@ -18,6 +18,33 @@ int SDLCALL onRumble(void* user, Uint16 low, Uint16 high) {
   level->store(std::max<int>(low, high), std::memory_order_relaxed);
   return 0;
 }
+/// The rest of a click, widgets or drag line (after T and the word), or false with why not.
+bool parseGuiStep(const std::string& what, std::istringstream& ss, GuiStep& g, std::string& why) {
+  if (what == "drag") {
+    double dx = 0, dy = 0;
+    if (!(ss >> g.widget >> dx >> dy) || !std::isfinite(dx) || !std::isfinite(dy) ||
+        std::abs(dx) > 10000 || std::abs(dy) > 10000) {
+      why = "drag needs a WIDGET id and DX DY in pixels (at most 10000)";
+      return false;
+    }
+    g.kind = GuiStep::Kind::kDrag;
+    g.dx = static_cast<float>(dx);
+    g.dy = static_cast<float>(dy);
+    return true;
+  }
+  std::string rest;
+  std::getline(ss, rest);
+  const auto b = rest.find_first_not_of(" \t");
+  const auto e = rest.find_last_not_of(" \t\r");
+  if (b == std::string::npos) {
+    why = what + (what == "click" ? " needs a WIDGET id (e.g. button:pause)" : " needs a FILE");
+    return false;
+  }
+  g.kind = what == "click" ? GuiStep::Kind::kClick : GuiStep::Kind::kWidgets;
+  (what == "click" ? g.widget : g.file) = rest.substr(b, e - b + 1);
+  return true;
+}
+
 }  // namespace
 
 std::unique_ptr<VirtualPad> VirtualPad::load(const std::string& path, std::string& err) {
@@ -41,7 +68,8 @@ std::unique_ptr<VirtualPad> VirtualPad::load(const std::string& path, std::strin
     std::string what, name;
     if (!(ss >> t)) {
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      err = path + ":" + std::to_string(n) + ": found '" + line + "'; allowed 'T axis|press|quit'";
+      err = path + ":" + std::to_string(n) + ": found '" + line +
+            "'; allowed 'T axis|press|click|drag|widgets|quit'";
       return nullptr;
     }
     if (!std::isfinite(t) || t < last_t) {
@@ -80,20 +108,16 @@ std::unique_ptr<VirtualPad> VirtualPad::load(const std::string& path, std::strin
       pad->steps_.push_back(s);
       s.t = t + 0.1;  // held for 0.1 s, then released
       s.kind = Step::Kind::kRelease;
-    } else if (what == "click") {
-      std::string id;
-      std::getline(ss, id);
-      const auto b = id.find_first_not_of(" \t");
-      const auto e = id.find_last_not_of(" \t\r");
-      if (b == std::string::npos) {
-        err = path + ":" + std::to_string(n) + ": click needs a WIDGET id (e.g. button:pause)";
+    } else if (what == "click" || what == "widgets" || what == "drag") {
+      std::string why;
+      if (!parseGuiStep(what, ss, s.gui, why)) {
+        err = path + ":" + std::to_string(n) + ": " + why;
         return nullptr;
       }
-      s.kind = Step::Kind::kClick;
-      s.widget = id.substr(b, e - b + 1);
+      s.kind = Step::Kind::kGui;
     } else if (what != "quit") {
       err = path + ":" + std::to_string(n) + ": found '" + what +
-            "'; allowed axis, press, click, quit";
+            "'; allowed axis, press, click, drag, widgets, quit";
       return nullptr;
     }
     pad->steps_.push_back(s);
@@ -161,8 +185,8 @@ bool VirtualPad::play(double t) {
       case Step::Kind::kRelease:
         if (j) SDL_JoystickSetVirtualButton(j, s.id, 0);
         break;
-      case Step::Kind::kClick:
-        clicks_.push_back(s.widget);
+      case Step::Kind::kGui:
+        gui_.push_back(s.gui);
         break;
       case Step::Kind::kQuit: {
         SDL_Event e;

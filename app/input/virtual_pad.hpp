@@ -10,12 +10,18 @@
 //   T click WIDGET        a left click on a panel widget, by its id (ui::WidgetRect ids:
 //                         "button:export CSV", "gain+:Kfi", "strategy:pi", ...): the app moves
 //                         its own mouse there and clicks, through ImGui like a real click
+//   T drag WIDGET DX DY   a left drag from the widget's centre by DX, DY pixels (a gain field
+//                         "gain:Kv[2]", a splitter "splitter:plots"), over several frames
+//   T widgets FILE        writes what the panels show to FILE: each widget's id, rectangle and
+//                         value, each text cut off, each plot marker, the layout and the status
+//                         line (app/front/scripted_gui.hpp; tests read it)
 //   T quit                closes the app as the window's close button does
 // T is seconds since the app started, non-decreasing.
 #pragma once
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -24,6 +30,14 @@
 namespace forcelab::app {
 
 inline constexpr std::size_t kMaxVirtualPadBytes = 1u << 20;
+
+/// A step of the script for the app's own mouse (the desktop's scripted GUI driver plays it).
+struct GuiStep {
+  enum class Kind : std::uint8_t { kClick, kDrag, kWidgets } kind = Kind::kClick;
+  std::string widget;    // kClick, kDrag: the widget's id
+  float dx = 0, dy = 0;  // kDrag: pixels
+  std::string file;      // kWidgets: where to write
+};
 
 class VirtualPad {
  public:
@@ -35,8 +49,8 @@ class VirtualPad {
   /// Applies every step due at `t` (s since start); call once per frame. Returns false once a
   /// quit step ran.
   bool play(double t);
-  /// Widget ids whose click came due in the last play() calls (the caller clicks them).
-  std::vector<std::string> takeClicks() { return std::exchange(clicks_, {}); }
+  /// The GUI steps that came due in the last play() calls (the caller plays them).
+  std::vector<GuiStep> takeGuiSteps() { return std::exchange(gui_, {}); }
   /// The newest rumble level the app set on this pad (0..65535: SDL's virtual-joystick rumble
   /// callback), for tests.
   [[nodiscard]] int rumbleLevel() const { return rumble_.load(std::memory_order_relaxed); }
@@ -44,12 +58,12 @@ class VirtualPad {
  private:
   struct Step {
     double t;
-    enum class Kind { kAxis, kPress, kRelease, kQuit, kClick } kind;
+    enum class Kind { kAxis, kPress, kRelease, kQuit, kGui } kind;
     int id;
     double value;
-    std::string widget = {};
+    GuiStep gui = {};
   };
-  std::vector<std::string> clicks_;
+  std::vector<GuiStep> gui_;
   std::vector<Step> steps_;
   size_t next_ = 0;
   int calls_since_press_ = 1000;

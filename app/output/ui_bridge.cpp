@@ -72,6 +72,8 @@ void fillModel(ui::UiModel& m, const LiveFrame& f, const Simulation& sim, const 
   const ui::Snapshot snap = snapshotOf(f, sim);
   ui::updateFromSnapshot(m, snap);
   m.active = snap.controller;
+  m.active_type = f.strategy;
+  m.instance = f.instance;
   m.gains = f.gains;
   m.joints = sim.joints();
   if (const control::StrategyInfo* info = control::findStrategy(m.active))

@@ -12,11 +12,14 @@
 #include <set>
 #include <utility>
 
+#include "app/config/mapping.hpp"
 #include "common/ddarm_fixture.hpp"
 #include "control/model/arm_model.hpp"
 #include "control/strategies/strategy.hpp"
+#include "ui/commands.hpp"
 #include "ui/offscreen.hpp"
 #include "ui/panels.hpp"
+#include "ui/widgets.hpp"
 #include "ui_fixture.hpp"
 
 namespace forcelab::ui {
@@ -167,6 +170,7 @@ TEST_F(OffscreenRender, LinksFollowThePose) {
   Vec6 q1 = q0;
   q1[0] += 0.9;
   UiModel m = modelWithHistory(10);
+  m.layout.plot_fraction = 0.35f;  // the "3-D view large" layout: this test is about the view
   UiRequests req;
   std::string err;
   const Vec3 local(0.25, 0, 0);
@@ -332,29 +336,112 @@ TEST(OffscreenPanels, ClicksBecomeRequests) {
   EXPECT_FALSE(req.any());
   ASSERT_GE(m.strategies.size(), 2u) << "the registry lists the paper's strategies";
 
-  // Clicking another strategy asks for the switch; clicking the active one asks nothing.
-  const std::string other =
-      m.strategies[0].type == m.active ? m.strategies[1].type : m.strategies[0].type;
-  UiRequests r1 = click(off, world.scene, snap, m, "strategy:" + other);
-  ASSERT_TRUE(r1.switch_strategy.has_value());
-  EXPECT_EQ(*r1.switch_strategy, other);
+  // Clicking another strategy asks for the switch (by its index in the registry); clicking the
+  // active one asks nothing: re-selecting the running strategy is no switch.
+  const std::size_t other_i = m.strategies[0].type == m.active ? 1 : 0;
+  const UiRequests r1 = click(off, world.scene, snap, m, "strategy:" + m.strategies[other_i].type);
+  ASSERT_EQ(r1.commands.size(), 1u);
+  ASSERT_NE(r1.last<act::Switch>(), nullptr);
+  EXPECT_EQ(r1.last<act::Switch>()->type, static_cast<int>(other_i));
   EXPECT_FALSE(click(off, world.scene, snap, m, "strategy:" + m.active).any());
 
-  EXPECT_TRUE(click(off, world.scene, snap, m, "button:zero sensor").zero_sensor);
+  // Actions for the arm and the desktop's own requests, one command per click.
+  const UiRequests r0 = click(off, world.scene, snap, m, "button:zero sensor");
+  EXPECT_EQ(r0.commands.size(), 1u);
+  EXPECT_EQ(r0.count<act::ZeroSensor>(), 1);
   const UiRequests r2 = click(off, world.scene, snap, m, "button:pause");
-  ASSERT_TRUE(r2.set_paused.has_value());
-  EXPECT_TRUE(*r2.set_paused);
+  ASSERT_NE(r2.last<desk::Pause>(), nullptr);
+  EXPECT_TRUE(r2.last<desk::Pause>()->on);
   // 'step' is disabled while running: clicking it asks nothing.
-  EXPECT_FALSE(click(off, world.scene, snap, m, "button:step").single_step);
+  EXPECT_FALSE(click(off, world.scene, snap, m, "button:step").any());
   m.run.paused = true;
   ASSERT_TRUE(off.render(world.scene, snap, m, req, err)) << err;
-  EXPECT_TRUE(click(off, world.scene, snap, m, "button:step").single_step);
+  EXPECT_EQ(click(off, world.scene, snap, m, "button:step").count<desk::Step>(), 1);
   const UiRequests r3 = click(off, world.scene, snap, m, "checkbox:bidirectional");
-  ASSERT_TRUE(r3.set_bidirectional.has_value());
-  EXPECT_FALSE(*r3.set_bidirectional);  // the model said bidirectional: the click turns it off
+  ASSERT_NE(r3.last<act::Bidirectional>(), nullptr);
+  EXPECT_FALSE(r3.last<act::Bidirectional>()->on);  // the model said bidirectional: now off
+  // Every desktop request's widget is the one its row of kRequests names.
+  EXPECT_EQ(click(off, world.scene, snap, m, std::string(desk::infoOf<desk::ExportLog>().widget))
+                .count<desk::ExportLog>(),
+            1);
 }
 
-TEST(OffscreenPanels, DraggingAGainRequestsTheNewValue) {
+/// Drags the centre of widget `id` by dx over `steps` frames holding the button, then releases;
+/// the requests of every frame, in order.
+UiRequests drag(OffscreenRenderer& off, const Scene& scene, const Snapshot& snap, UiModel& m,
+                const std::string& id, float dx, std::vector<int>* per_frame = nullptr) {
+  UiRequests all;
+  std::string err;
+  const WidgetRect* w = findWidget(m, id);
+  EXPECT_NE(w, nullptr) << "no widget " << id;
+  if (!w) return all;
+  const float x = (w->min.x + w->max.x) / 2, y = (w->min.y + w->max.y) / 2;
+  const std::pair<float, bool> steps[] = {{0, false},        {0, true},         {0.2f * dx, true},
+                                          {0.5f * dx, true}, {0.8f * dx, true}, {dx, true},
+                                          {dx, false},       {dx, false}};
+  for (const auto& [d, down] : steps) {
+    UiRequests req;
+    off.setMouse(x + d, y, down);
+    EXPECT_TRUE(off.render(scene, snap, m, req, err, 1)) << err;
+    if (per_frame) per_frame->push_back(static_cast<int>(req.commands.size()));
+    for (auto& c : req.commands) all.commands.push_back(c);
+  }
+  off.setMouse(-1e6f, -1e6f, false);
+  return all;
+}
+
+// Issue 18: a vector gain shows each of its values in a field of its own, a drag changes only the
+// value dragged, and one drag is one gain change, sent on release (none while the mouse holds).
+TEST(OffscreenPanels, DraggingOneAxisOfAGainChangesThatAxisOnceOnRelease) {
+  OffscreenRenderer off;
+  std::string err;
+  ASSERT_TRUE(off.init(1280, 1400, err)) << err;  // tall: every gain's fields on screen at once
+  World world;
+  const Snapshot snap = world.snapshot(testing::ddArmQ0());
+  UiModel m = modelWithHistory(10);  // integral: Kv, a task gain in N s/m and N m s/rad
+  const auto* info = control::findStrategy(m.active);
+  ASSERT_NE(info, nullptr);
+  m.active_type = control::strategyIndex(m.active);
+  m.instance = 7;
+  m.gains = control::defaultParams(*info, 6);
+  const int kv = control::paramIndex(*info, "Kv");
+  ASSERT_GE(kv, 0);
+  // The sweep cell of issue 18: Kv's z at 30 while x and y stay at their defaults.
+  m.gains.v[static_cast<std::size_t>(kv)][2] = 30;
+  const control::GainValue before = m.gains.v[static_cast<std::size_t>(kv)];
+  UiRequests req;
+  ASSERT_TRUE(off.render(world.scene, snap, m, req, err, 2)) << err;
+  // Each value shows, z as 30 (not x's value with "(first)").
+  const WidgetRect* z = findWidget(m, "gain:Kv[2]");
+  ASSERT_NE(z, nullptr);
+  EXPECT_EQ(z->text, "z 30");
+  for (int a = 0; a < 6; ++a)
+    EXPECT_NE(findWidget(m, "gain:Kv[" + std::to_string(a) + "]"), nullptr) << a;
+
+  std::vector<int> per_frame;
+  const UiRequests r = drag(off, world.scene, snap, m, "gain:Kv[2]", 60, &per_frame);
+  ASSERT_EQ(r.commands.size(), 1u) << "one drag, one gain change";
+  // Nothing while the button was held (frames 0-5); the change on the release's frame.
+  for (std::size_t i = 0; i + 2 < per_frame.size(); ++i) EXPECT_EQ(per_frame[i], 0) << i;
+  const act::Gains* g = r.last<act::Gains>();
+  ASSERT_NE(g, nullptr);
+  EXPECT_EQ(g->type, m.active_type);
+  EXPECT_EQ(g->instance, 7u);
+  const control::GainValue& after = g->params.v[static_cast<std::size_t>(kv)];
+  EXPECT_GT(after[2], 30.0);
+  for (int a : {0, 1, 3, 4, 5}) EXPECT_EQ(after[a], before[a]) << "axis " << a << " changed";
+  for (int k = 0; k < g->params.n; ++k) {
+    if (k != kv) {
+      EXPECT_EQ(g->params.v[static_cast<std::size_t>(k)], m.gains.v[static_cast<std::size_t>(k)]);
+    }
+  }
+  // Until the control thread runs it, the field shows the value sent.
+  EXPECT_EQ(m.gain_edit.param, kv);
+  EXPECT_EQ(m.gain_edit.value, after);
+}
+
+// The -/+ buttons scale the whole gain in one click: one change.
+TEST(OffscreenPanels, AGainsPlusButtonIsOneChangeOfEveryValue) {
   OffscreenRenderer off;
   std::string err;
   ASSERT_TRUE(off.init(1280, 800, err)) << err;
@@ -365,27 +452,11 @@ TEST(OffscreenPanels, DraggingAGainRequestsTheNewValue) {
   ASSERT_TRUE(off.render(world.scene, snap, m, req, err)) << err;
   const auto* info = control::findStrategy(m.active);
   ASSERT_NE(info, nullptr);
-  ASSERT_GT(m.gains.n, 0);
-  const control::ParamSpec& spec = info->params[0];
-  const double v0 = m.gains.v[0][0];
-  const WidgetRect* w = findWidget(m, "gain:" + std::string(spec.name));
-  ASSERT_NE(w, nullptr);
-  const float x = (w->min.x + w->max.x) / 2, y = (w->min.y + w->max.y) / 2;
-  // Press, drag 60 px to the right over four frames, release: ImGui's drag adds speed per pixel
-  // past a 3 px threshold, so the value grows (clamped to the spec's max), on all six axes.
-  req.clear();
-  const std::pair<float, bool> steps[] = {{0, false}, {0, true},  {10, true},
-                                          {30, true}, {60, true}, {60, false}};
-  for (const auto& [dx, down] : steps) {
-    off.setMouse(x + dx, y, down);
-    ASSERT_TRUE(off.render(world.scene, snap, m, req, err, 1)) << err;
-  }
-  ASSERT_EQ(req.gains.size(), 1u);
-  EXPECT_EQ(req.gains[0].name, spec.name);
-  EXPECT_GT(req.gains[0].value[0], v0);
-  EXPECT_LE(req.gains[0].value.maxCoeff(), spec.max);
-  EXPECT_EQ(req.gains[0].value.minCoeff(), req.gains[0].value.maxCoeff());
-  EXPECT_EQ(m.gains.v[0], req.gains[0].value) << "the panel shows what it requested";
+  const std::string name(info->params[0].name);
+  const UiRequests r = click(off, world.scene, snap, m, "gain+:" + name);
+  ASSERT_EQ(r.count<act::Gains>(), 1);
+  const control::GainValue v = r.last<act::Gains>()->params.v[0];
+  EXPECT_TRUE(v.isApprox((m.gains.v[0] * 1.25).cwiseMin(info->params[0].max)));
 }
 
 TEST(OffscreenPanels, HoverReadsOutThePlot) {
@@ -591,6 +662,187 @@ TEST(PlotColours, TheReferenceRunKeepsAContrastOfThreeToOne) {
     const double l = luminance(bg[0] + a * (ch[0] - bg[0]), bg[1] + a * (ch[1] - bg[1]),
                                bg[2] + a * (ch[2] - bg[2]));
     EXPECT_GE((l + 0.05) / (l_bg + 0.05), 3.0) << std::hex << c;
+  }
+}
+
+}  // namespace
+}  // namespace forcelab::ui
+
+namespace forcelab::ui {
+namespace {
+
+/// A model as the desktop app fills it, with every panel's text at its longest: the Timing
+/// panel's rows, the default mapping's tables, a reference run with a long name, the metrics, a
+/// long scenario path and status line, and the mapping's tree open.
+UiModel fullModel() {
+  UiModel m = test::modelWithHistory(900);
+  m.timing.clear();
+  for (const char* r : {"sgtoft", "eq. 27 velocity", "fkjij", "gravcomp", "150 Hz process", "law",
+                        "to320s (safety)", "whole cycle (xfg())", "simulator steps"})
+    m.timing.push_back({r, 1234.56, 12345.6, 23456.7, 151});
+  const app::Mapping map = app::defaultMapping();
+  for (const auto& r : app::describeAxes(map)) m.input.axes.push_back({r.what, r.source, r.scale});
+  for (const auto& r : app::describeActions(map))
+    m.input.actions.push_back({r.what, r.source, r.scale});
+  m.input.connected = true;
+  m.input.name = "forcelab virtual gamepad";
+  m.input.source = "the gamepad";
+  m.input.rumble_available = true;
+  ReferenceRun r;
+  r.name =
+      "/home/someone/experiments/2026-12-15/press_integral_Kfi_22.5/log.csv (integral, 12.0 s)";
+  for (int i = 0; i < 10; ++i) r.t.push_back(i * 0.1);
+  for (auto* c : {&r.ref, &r.mez, &r.tru, &r.filt, &r.fdot, &r.xvel, &r.pos})
+    for (auto& v : *c) v.assign(10, 0.f);
+  r.shybrid.assign(10, 0);
+  m.reference = std::move(r);
+  for (const char* name : {"steady_error", "overshoot", "settle_time", "ringing", "contact_losses"})
+    m.metrics.push_back({name, "-12.345 N", "-0.001 N"});
+  m.metrics_note = "live over 0 - 12.00 s, the reference's span";
+  m.previous_name = "previous run (integral, 20.3 s)";
+  m.run.scenario_path = "/work/wt/ui/assets/scenarios/panda/press_with_a_long_name_for_layout.yaml";
+  m.output_dir = "/home/someone/.local/share/forcelab";
+  m.run.message = "exported 123456 rows to /home/someone/.local/share/forcelab/export.csv";
+  m.run.log_rows = 1234567;
+  m.run.log_seconds = 4115.2;
+  m.run.log_capacity_s = 7158;
+  m.cycle_mean_us = 106.1;
+  m.cycle_period_us = 3333.3;
+  m.cycles = 123456789;
+  m.overruns = 12;
+  return m;
+}
+
+// Issue 18: no text is cut at 1280x800 or at 1024x700 (the Timing rows, the gain ranges, the
+// mapping's tables, the Compare lines and the scenario's path were): every text the panels draw is
+// audited against the clip rectangle it is drawn in (ui/widgets.hpp), on screen or scrolled out.
+// The audit itself is checked: a column too narrow for the same text reports cuts.
+TEST(Layout, NoTextIsCutAt1280x800Or1024x700) {
+  for (const auto& size : {std::pair{1280, 800}, std::pair{1024, 700}}) {
+    OffscreenRenderer off;
+    std::string err;
+    ASSERT_TRUE(off.init(size.first, size.second, err)) << err;
+    test::World world;
+    UiModel m = fullModel();
+    const Snapshot snap = world.snapshot(testing::ddArmQ0());
+    UiRequests req;
+    ASSERT_TRUE(off.render(world.scene, snap, m, req, err, 2)) << err;
+    click(off, world.scene, snap, m, "tree:buttons and keys");
+    // Twice more: tables fit their columns to the widest cell of the frame before.
+    ASSERT_TRUE(off.render(world.scene, snap, m, req, err, 2)) << err;
+    std::string cut;
+    for (const auto& c : m.clipped) cut += "\n  " + c.what + " (" + std::to_string(c.over) + " px)";
+    EXPECT_TRUE(m.clipped.empty()) << size.first << "x" << size.second << ":" << cut;
+    EXPECT_NE(findWidget(m, "tree:buttons and keys"), nullptr);
+  }
+}
+
+// The audit can fail: in a window 160 px wide a long line, a long button and a header wider than
+// its column are reported, wrapped text and what fits are not.
+TEST(Layout, TheClipAuditReportsWhatACutHides) {
+  OffscreenRenderer off;
+  std::string err;
+  ASSERT_TRUE(off.init(400, 300, err)) << err;
+  UiModel m;
+  ASSERT_TRUE(off.renderUi(
+      [&m] {
+        m.clipped.clear();
+        ImGui::SetNextWindowPos(ImVec2(0, 0));
+        ImGui::SetNextWindowSize(ImVec2(160, 300));
+        ImGui::Begin("narrow", nullptr, ImGuiWindowFlags_NoDecoration);
+        text(m, "%s", "a line far too long for a window this narrow");
+        wrapped("%s", "a wrapped line far too long for one line of a window this narrow");
+        text(m, "%s", "fits");
+        button(m, "button:long", "a button far too long to fit");
+        if (ImGui::BeginTable("t", 2)) {
+          ImGui::TableSetupColumn("a header too long for half");
+          ImGui::TableSetupColumn("b");
+          headerRow(m, "t");
+          ImGui::EndTable();
+        }
+        ImGui::End();
+      },
+      err, 2))
+      << err;
+  std::set<std::string> cut;
+  for (const auto& c : m.clipped) cut.insert(c.what);
+  EXPECT_EQ(cut.size(), 3u);
+  EXPECT_TRUE(cut.count("a line far too long for a window this narrow"));
+  EXPECT_TRUE(cut.count("button:long"));
+  EXPECT_TRUE(cut.count("t header a header too long for half"));
+}
+
+}  // namespace
+}  // namespace forcelab::ui
+
+namespace forcelab::ui {
+namespace {
+
+bool overlap(const PlotRect& a, const PlotRect& b) {
+  return a.min.x < b.max.x && b.min.x < a.max.x && a.min.y < b.max.y && b.min.y < a.max.y;
+}
+
+// Issue 18: marker labels never overlap each other ("-> integral" was drawn over "STOP: ..."),
+// and the legend sits above the data, not on it. Twelve events within 0.3 s, as a burst of
+// switches, gain clicks and a stop makes them.
+TEST(OffscreenPlots, MarkerLabelsNeverOverlapAndTheLegendIsOffTheData) {
+  OffscreenRenderer off;
+  std::string err;
+  ASSERT_TRUE(off.init(1280, 800, err)) << err;
+  test::World world;
+  UiModel m = test::modelWithHistory(1500);
+  const char* labels[] = {"-> integral", "STOP: measured force limit", "stop cleared",
+                          "gains: Kfi"};
+  for (int i = 0; i < 12; ++i)
+    m.marks.push_back({4.0 + 0.025 * i, labels[i % 4], IM_COL32(255, 200, 100, 255)});
+  UiRequests req;
+  ASSERT_TRUE(off.render(world.scene, world.snapshot(testing::ddArmQ0()), m, req, err)) << err;
+  const PlotFrame& f = m.last_force_plot;
+  ASSERT_GE(f.labels.size(), 3u) << "several labels fit, in lanes";
+  EXPECT_EQ(f.labels.size() + static_cast<std::size_t>(f.labels_hidden), 12u);
+  for (std::size_t i = 0; i < f.labels.size(); ++i) {
+    for (std::size_t j = i + 1; j < f.labels.size(); ++j)
+      EXPECT_FALSE(overlap(f.labels[i], f.labels[j])) << i << " and " << j;
+    EXPECT_GE(f.labels[i].min.y, f.min.y) << "inside the data area";
+    EXPECT_LE(f.labels[i].max.y, f.max.y);
+  }
+  // The legend: above the data area, across its width.
+  EXPECT_LE(f.legend.max.y, f.min.y);
+  EXPECT_GT(f.legend.max.x - f.legend.min.x, 100.f);
+}
+
+}  // namespace
+}  // namespace forcelab::ui
+
+namespace forcelab::ui {
+namespace {
+
+// Issue 18: tooltips ran off the screen. Every tooltip wraps to at most 32 lines of text wide
+// (under half the display), so ImGui keeps it inside; the audit checks each one shown, here a
+// gain's (its meaning is a long line), a strategy's and a sweep cell's, hovered near the
+// display's edges.
+TEST(Layout, TooltipsStayOnScreen) {
+  OffscreenRenderer off;
+  std::string err;
+  ASSERT_TRUE(off.init(1024, 700, err)) << err;
+  test::World world;
+  UiModel m = test::modelWithHistory(300);
+  const Snapshot snap = world.snapshot(testing::ddArmQ0());
+  UiRequests req;
+  ASSERT_TRUE(off.render(world.scene, snap, m, req, err, 2)) << err;
+  for (const char* id : {"gain name:Kv", "strategy:joint_computed_torque", "gain:Kv[5]"}) {
+    const WidgetRect* w = nullptr;
+    for (int k = 0; k < 30 && (w = findWidget(m, id)) == nullptr; ++k) {
+      m.left_scroll = m.left_scroll_now >= m.left_scroll_max ? 0 : m.left_scroll_now + 120;
+      ASSERT_TRUE(off.render(world.scene, snap, m, req, err, 2)) << err;
+    }
+    ASSERT_NE(w, nullptr) << id;
+    // Near the bottom right of the widget: the tooltip opens below and right of the mouse.
+    off.setMouse(w->max.x - 2, w->max.y - 2, false);
+    ASSERT_TRUE(off.render(world.scene, snap, m, req, err, 3)) << err;
+    EXPECT_EQ(m.tooltips, 1) << id;
+    for (const auto& c : m.clipped) EXPECT_NE(c.what, "tooltip") << id << ": " << c.over << " px";
+    off.setMouse(-1e6f, -1e6f, false);
   }
 }
 

@@ -8,10 +8,13 @@
 #include <stb_image.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -78,15 +81,26 @@ TEST(AppWindow, AnOpenEndedSessionSwitchesTunesExportsAndKeepsPressing) {
                 "10 press rightshoulder\n"
                 "12 click gain+:Kfi\n"
                 "15 click button:export CSV\n"
-                "20 quit\n");
+                "17 widgets " +
+                    d.file("w.txt") +
+                    "\n"
+                    "20 quit\n");
   ft::writeText(d.file("s.yaml"), ft::scenarioText("duration: 4\ncontroller: {type: integral}\n"));
-  // The export's default path, log.csv, is relative to the app's working folder.
+  // The export's default name, export.csv, goes to the --out folder (issue 18: it went to the
+  // working folder, inside the checkout when started there), and the status line says where, in
+  // full.
   auto r = ft::runForcelab("--scenario '" + d.file("s.yaml") + "' --virtual-gamepad '" +
                                d.file("pad.txt") + "' --out '" + d.file("out") + "'",
                            "cd '" + d.path.string() + "' &&");
   ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d.file("export.csv")));
+  EXPECT_FALSE(std::filesystem::exists(d.file("log.csv")));
+  const std::string shown = ft::readText(d.file("w.txt"));
+  EXPECT_NE(shown.find("\nmessage exported "), std::string::npos) << shown;
+  EXPECT_NE(shown.find(" rows to " + d.path.string() + "/out/export.csv"), std::string::npos)
+      << shown;
   const auto log = ft::readLog(d.file("out/log.csv"));
-  const auto exported = ft::readLog(d.file("log.csv"));
+  const auto exported = ft::readLog(d.file("out/export.csv"));
   ASSERT_GT(log.rows, 100u);
   ASSERT_GT(exported.rows, 100u);
   // The session ran 20 s of wall time (the virtual pad's clock starts with the first frame): far
@@ -328,8 +342,8 @@ TEST(AppWindow, ReplayingALiveSessionRunsItsRecordAgain) {
                                   d.file("pad.txt") + "' --out '" + d.file("replay") + "'",
                               "cd '" + d.path.string() + "' &&");
   ASSERT_EQ(live.status, 0) << live.err;
-  const auto a = lines(ft::readText(d.file("log.csv")));         // the live session, exported
-  const auto b = lines(ft::readText(d.file("replay/log.csv")));  // its replay
+  const auto a = lines(ft::readText(d.file("replay/export.csv")));  // the live session, exported
+  const auto b = lines(ft::readText(d.file("replay/log.csv")));     // its replay
   // The export at about 3 s wall time holds at least 2 s of the session (300 Hz, real time).
   ASSERT_GT(a.size(), 600u);
   ASSERT_GE(b.size(), a.size()) << "the replay ran at least as long as the export reached";
@@ -392,4 +406,237 @@ TEST(AppWindow, ClickingAStabilityMapCellLoadsThatPoint) {
   auto headless = ft::runForcelab("--headless --sweep-results '" + d.file("sw/results.csv") +
                                   "' --out '" + d.file("h") + "'");
   EXPECT_EQ(headless.status, 2) << "--sweep-results goes with the desktop app";
+}
+
+namespace {
+
+/// The events of a recorded session (rec.yaml) that change gains, as yaml-cpp reads them (the
+/// writer's layout aside).
+std::vector<YAML::Node> gainEvents(const std::string& path) {
+  std::vector<YAML::Node> out;
+  const YAML::Node root = YAML::LoadFile(path);
+  for (const auto& e : root["events"])
+    if (e["gains"]) out.push_back(e["gains"]);
+  return out;
+}
+
+/// Lines of a widgets dump (the virtual pad's `widgets FILE`) that start with `kind`.
+std::vector<std::string> dumpLines(const std::string& path, const std::string& kind) {
+  std::vector<std::string> out;
+  for (const auto& l : lines(ft::readText(path)))
+    if (l.rfind(kind + " ", 0) == 0) out.push_back(l.substr(kind.size() + 1));
+  return out;
+}
+
+/// The text a widget of the dump shows ("z 30"), or "" when it is not in the dump.
+std::string widgetText(const std::string& path, const std::string& id) {
+  for (const auto& l : dumpLines(path, "widget")) {
+    if (l.rfind(id + " ", 0) != 0) continue;
+    std::istringstream ss(l.substr(id.size()));
+    double x0, y0, x1, y1;
+    ss >> x0 >> y0 >> x1 >> y1;
+    std::string rest;
+    std::getline(ss, rest);
+    return rest.empty() ? rest : rest.substr(1);
+  }
+  return {};
+}
+
+std::size_t eventsStartingWith(const ft::Log& log, const std::string& prefix) {
+  std::size_t n = 0;
+  for (const auto& e : log.event) n += e.rfind(prefix, 0) == 0 ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+// Issue 18's per-axis gains through the real app: a scenario with Kv's z at 30 shows it as 30 (not
+// x's 60 with "(first)"); a mouse drag on z's field changes z alone, and the drag is one gain
+// change: one event in the log, one in the recorded session, one marker (a drag used to make one
+// per frame: 17 in a recorded session). The recorded session still replays byte for byte.
+TEST(AppWindow, DraggingOneAxisOfAGainIsOneChangeOfThatAxis) {
+  if (std::getenv("DISPLAY") == nullptr) GTEST_SKIP() << "needs an X display (CI runs Xvfb)";
+  ft::TempDir d;
+  ft::writeText(d.file("s.yaml"),
+                ft::scenarioText("duration: 4\ncontroller: {type: integral, gains: {Kv: [60, 60, "
+                                 "30, 1, 1, 0.1]}}\n"));
+  // The click on y's field scrolls the Gains panel on screen (a click without a move changes
+  // nothing), the dumps read what the fields show before and after the drag.
+  ft::writeText(d.file("pad.txt"),
+                "0.3 axis righttrigger 0.5\n1.5 click gain:Kv[1]\n2.5 widgets before.txt\n"
+                "3 drag gain:Kv[2] 60 0\n4.5 widgets after.txt\n6 quit\n");
+  auto live = ft::runForcelab("--scenario '" + d.file("s.yaml") + "' --virtual-gamepad '" +
+                                  d.file("pad.txt") + "' --record-session '" + d.file("rec.yaml") +
+                                  "' --out '" + d.file("live") + "'",
+                              "cd '" + d.path.string() + "' &&");
+  ASSERT_EQ(live.status, 0) << live.err;
+  EXPECT_EQ(widgetText(d.file("before.txt"), "gain:Kv[2]"), "z 30");
+  EXPECT_EQ(widgetText(d.file("before.txt"), "gain:Kv[0]"), "x 60");
+  const auto log = ft::readLog(d.file("live/log.csv"));
+  EXPECT_EQ(eventsStartingWith(log, "gains:"), 1u);
+  EXPECT_EQ(eventsStartingWith(log, "gains:Kv"), 1u);
+  const auto ev = gainEvents(d.file("rec.yaml"));
+  ASSERT_EQ(ev.size(), 1u) << ft::readText(d.file("rec.yaml"));
+  const YAML::Node kv = ev[0]["Kv"];
+  ASSERT_TRUE(kv.IsSequence());
+  ASSERT_EQ(kv.size(), 6u);
+  const std::vector<double> want = {60, 60, 30, 1, 1, 0.1};
+  for (std::size_t a : {0u, 1u, 3u, 4u, 5u})
+    EXPECT_EQ(kv[a].as<double>(), want[a]) << "axis " << a << " changed";
+  // ImGui's drag: about 0.3 (0.5 % of the largest value) per pixel past a 3 px threshold.
+  const double z = kv[2].as<double>();
+  EXPECT_GT(z, 35.0);
+  EXPECT_LT(z, 60.0);
+  char shown[32];
+  std::snprintf(shown, sizeof shown, "z %.4g", z);
+  EXPECT_EQ(widgetText(d.file("after.txt"), "gain:Kv[2]"), shown);
+  std::size_t gain_marks = 0;
+  for (const auto& m : dumpLines(d.file("after.txt"), "marker"))
+    gain_marks += m.find(" gains") != std::string::npos ? 1 : 0;
+  EXPECT_EQ(gain_marks, 1u);
+  auto replay = ft::runForcelab("--headless --scenario '" + d.file("rec.yaml") + "' --out '" +
+                                d.file("replay") + "'");
+  ASSERT_EQ(replay.status, 0) << replay.err;
+  EXPECT_TRUE(ft::readText(d.file("live/log.csv")) == ft::readText(d.file("replay/log.csv")));
+}
+
+// Issue 18: selecting the strategy that runs, in the panel or with the gamepad's select button,
+// is no switch: no event, no marker, no reset. Selecting another one is one switch.
+TEST(AppWindow, SelectingTheRunningStrategyAgainIsNoSwitch) {
+  if (std::getenv("DISPLAY") == nullptr) GTEST_SKIP() << "needs an X display (CI runs Xvfb)";
+  ft::TempDir d;
+  ft::writeText(d.file("s.yaml"), ft::scenarioText("duration: 4\ncontroller: {type: integral}\n"));
+  // The default mapping: a selects integral (the running one), x selects impact.
+  ft::writeText(d.file("pad.txt"),
+                "0.3 axis righttrigger 0.5\n1 click strategy:integral\n1.5 press a\n"
+                "2.5 widgets " +
+                    d.file("same.txt") + "\n3 press x\n4 widgets " + d.file("other.txt") +
+                    "\n5 quit\n");
+  auto live = ft::runForcelab("--scenario '" + d.file("s.yaml") + "' --virtual-gamepad '" +
+                              d.file("pad.txt") + "' --out '" + d.file("live") + "'");
+  ASSERT_EQ(live.status, 0) << live.err;
+  EXPECT_TRUE(dumpLines(d.file("same.txt"), "marker").empty()) << ft::readText(d.file("same.txt"));
+  const auto marks = dumpLines(d.file("other.txt"), "marker");
+  ASSERT_EQ(marks.size(), 1u);
+  EXPECT_NE(marks[0].find("-> impact"), std::string::npos) << marks[0];
+  const auto log = ft::readLog(d.file("live/log.csv"));
+  EXPECT_EQ(eventsStartingWith(log, "switch:"), 1u);
+  EXPECT_EQ(eventsStartingWith(log, "switch:impact"), 1u);
+  EXPECT_EQ(log.controller.front(), "integral");
+  EXPECT_EQ(log.controller.back(), "impact");
+}
+
+// Issue 18: no text is cut at 1280x800 and at 1024x700 (the Timing rows, the gain ranges, the
+// mapping's table, the Compare lines were), in the real app on a screen of each size, with a
+// reference run loaded and the mapping's table open; the plots take most of the height right of
+// the column.
+TEST(AppWindow, NoTextIsCutAt1280x800Or1024x700) {
+  ft::TempDir d;
+  auto ref = ft::runForcelab("--headless --scenario '" + ft::assetDir() +
+                             "/scenarios/default.yaml' --out '" + d.file("ref") + "'");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  for (const auto& size : {std::pair{1280, 800}, std::pair{1024, 700}}) {
+    OwnXvfb x(size.first, size.second);
+    ASSERT_GE(x.display, 0) << "no Xvfb";
+    ft::writeText(d.file("pad.txt"),
+                  "0.5 click tree:buttons and keys\n4 widgets " + d.file("w.txt") + "\n5 quit\n");
+    auto r = ft::runForcelab(
+        "--virtual-gamepad '" + d.file("pad.txt") + "' --reference '" + d.file("ref/log.csv") +
+            "' --out '" + d.file("out") + "'",
+        "XDG_CONFIG_HOME='" + d.path.string() + "' DISPLAY=:" + std::to_string(x.display));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string at = std::to_string(size.first) + "x" + std::to_string(size.second);
+    EXPECT_TRUE(dumpLines(d.file("w.txt"), "clipped").empty()) << at << "\n"
+                                                               << ft::readText(d.file("w.txt"));
+    EXPECT_EQ(widgetText(d.file("w.txt"), "tree:buttons and keys"), "open") << at;
+    const auto s = ft::readSummary(d.file("out/summary.json"));
+    ASSERT_FALSE(s.is_discarded());
+    EXPECT_EQ(s["session"]["window"][0].get<int>(), size.first) << at;
+    EXPECT_EQ(s["session"]["window"][1].get<int>(), size.second) << at;
+    // The splitter above the plots: the plots below it take 60 % of the height.
+    bool seen = false;
+    for (const auto& l : dumpLines(d.file("w.txt"), "widget")) {
+      if (l.rfind("splitter:plots ", 0) != 0) continue;
+      std::istringstream ss(l.substr(15));
+      double x0, y0, x1, y1;
+      ss >> x0 >> y0 >> x1 >> y1;
+      EXPECT_NEAR(size.second - y1, 0.6 * size.second, 1.0) << at;
+      seen = true;
+    }
+    EXPECT_TRUE(seen) << at;
+  }
+}
+
+// Issue 18: the layout is the user's and is kept between sessions. A drag of the splitter above
+// the plots gives them more of the window; the next session opens with it
+// ($XDG_CONFIG_HOME/forcelab/desktop.ini).
+TEST(AppWindow, TheLayoutIsKeptBetweenSessions) {
+  if (std::getenv("DISPLAY") == nullptr) GTEST_SKIP() << "needs an X display (CI runs Xvfb)";
+  ft::TempDir d;
+  const std::string env = "XDG_CONFIG_HOME='" + d.path.string() + "'";
+  ft::writeText(d.file("pad1.txt"),
+                "1 drag splitter:plots 0 -120\n2 widgets " + d.file("w1.txt") + "\n3 quit\n");
+  auto r1 = ft::runForcelab("--virtual-gamepad '" + d.file("pad1.txt") + "'", env);
+  ASSERT_EQ(r1.status, 0) << r1.err;
+  const auto l1 = dumpLines(d.file("w1.txt"), "layout");
+  ASSERT_EQ(l1.size(), 1u);
+  std::istringstream s1(l1[0]);
+  double left = 0, frac = 0;
+  s1 >> left >> frac;
+  // 120 px up on an 800 px window: 0.6 + 0.15.
+  EXPECT_NEAR(frac, 0.75, 0.02);
+  const std::string ini = ft::readText(d.file("forcelab/desktop.ini"));
+  ASSERT_FALSE(ini.empty());
+  EXPECT_NE(ini.find("plot_fraction = "), std::string::npos) << ini;
+  ft::writeText(d.file("pad2.txt"), "1 widgets " + d.file("w2.txt") + "\n1.5 quit\n");
+  auto r2 = ft::runForcelab("--virtual-gamepad '" + d.file("pad2.txt") + "'", env);
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  const auto l2 = dumpLines(d.file("w2.txt"), "layout");
+  ASSERT_EQ(l2.size(), 1u);
+  std::istringstream s2(l2[0]);
+  double frac2 = 0;
+  s2 >> left >> frac2;
+  EXPECT_NEAR(frac2, frac, 0.001);
+  // A bad file is one message and the default layout.
+  ft::writeText(d.file("forcelab/desktop.ini"), "plot_fraction = 7\n");
+  auto r3 = ft::runForcelab("--virtual-gamepad '" + d.file("pad2.txt") + "'", env);
+  ASSERT_EQ(r3.status, 0) << r3.err;
+  EXPECT_NE(r3.err.find("desktop.ini:1: plot_fraction: found '7'"), std::string::npos) << r3.err;
+  s2 = std::istringstream(dumpLines(d.file("w2.txt"), "layout").at(0));
+  s2 >> left >> frac2;
+  EXPECT_NEAR(frac2, 0.6, 0.001);
+}
+
+// Issue 18: closing the window the X way (a window manager, or `xdotool windowclose`, destroys
+// it; the close button only asks) used to end the app with BadDrawable, exit 1 and no log; and so
+// did losing the display's connection (`xkill`). Either way the session ends as after the close
+// button: exit 0, --out's log.csv and summary.json and --record-session written.
+TEST(AppWindow, ClosingTheWindowTheXWayKeepsTheSession) {
+  if (std::system("command -v xdotool >/dev/null && command -v xkill >/dev/null") != 0)
+    GTEST_SKIP() << "needs xdotool and xkill (scripts/setup.sh installs them)";
+  for (const char* how : {"xdotool windowclose", "xkill -id"}) {
+    OwnXvfb x(1280, 800);
+    ASSERT_GE(x.display, 0) << "no Xvfb";
+    ft::TempDir d;
+    ft::writeText(d.file("pad.txt"), "0.3 axis righttrigger 0.5\n60 quit\n");
+    const std::string disp = "DISPLAY=:" + std::to_string(x.display);
+    // The app in the background; its window found by its process id once it shows, 3 s of
+    // session, then the window goes.
+    const auto r =
+        ft::runShell(disp + " " + ft::shellQuote(ft::forcelabBin()) + " --virtual-gamepad " +
+                     ft::shellQuote(d.file("pad.txt")) + " --out " + ft::shellQuote(d.file("out")) +
+                     " --record-session " + ft::shellQuote(d.file("rec.yaml")) + " 2>" +
+                     ft::shellQuote(d.file("err.txt")) + " & pid=$!\n" + "w=$(" + disp +
+                     " timeout 30 xdotool search --sync --onlyvisible --pid $pid | head -n 1)\n" +
+                     "sleep 3\n" + disp + " " + how + " $w\n" +
+                     "timeout 20 tail --pid=$pid -f /dev/null\n" + "wait $pid; echo \"status $?\"");
+    const std::string err = ft::readText(d.file("err.txt"));
+    EXPECT_NE(r.out.find("status 0"), std::string::npos) << how << ": " << r.out << r.err << err;
+    EXPECT_EQ(err.find("BadDrawable"), std::string::npos) << how << ": " << err;
+    const auto log = ft::readLog(d.file("out/log.csv"));
+    EXPECT_GT(log.rows, 300u) << how;  // about 3 s at 300 Hz, at least 1 s of it
+    const auto s = ft::readSummary(d.file("out/summary.json"));
+    EXPECT_FALSE(s.is_discarded()) << how;
+    EXPECT_NE(ft::readText(d.file("rec.yaml")).find("events:"), std::string::npos) << how;
+  }
 }

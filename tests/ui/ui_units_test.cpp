@@ -112,14 +112,32 @@ TEST(UiModel, TakesWhatTheSnapshotKnows) {
   EXPECT_EQ(m.active, "impact");
 }
 
-TEST(Layout, PanelsAndViewTileTheFrame) {
+// The left column, then the 3-D view above the plots, with a 6 px splitter on each boundary: the
+// four tile the frame. By default the plots take 60 % of the height (issue 18: a third was too
+// little for the instrument); the splitters' values are kept within their bounds.
+TEST(Layout, PanelsViewAndSplittersTileTheFrame) {
   const FrameLayout l = computeLayout(1280, 800);
-  EXPECT_EQ(l.view_x, static_cast<int>(l.control_size.x));
+  constexpr int kSplit = 6;
+  EXPECT_EQ(l.view_x, static_cast<int>(l.control_size.x) + kSplit);
   EXPECT_EQ(l.view_x + l.view_w, 1280);
-  EXPECT_FLOAT_EQ(l.plot_pos.y, static_cast<float>(l.view_h));
+  EXPECT_FLOAT_EQ(l.plot_pos.x, static_cast<float>(l.view_x));
+  EXPECT_FLOAT_EQ(l.plot_pos.y, static_cast<float>(l.view_h + kSplit));
   EXPECT_FLOAT_EQ(l.plot_pos.y + l.plot_size.y, 800.f);
-  EXPECT_GT(l.view_w, 600);
-  EXPECT_GT(l.view_h, 400);
+  EXPECT_FLOAT_EQ(l.plot_size.y, 480.f);
+  EXPECT_GT(l.plot_size.y, 1.4f * static_cast<float>(l.view_h));
+
+  LayoutPrefs p;
+  p.plot_fraction = 0.8f;
+  p.left_width = 300;
+  const FrameLayout big = computeLayout(1280, 800, p);
+  EXPECT_FLOAT_EQ(big.control_size.x, 300.f);
+  EXPECT_FLOAT_EQ(big.plot_size.y, 640.f);
+  p.plot_fraction = 5;   // out of bounds: the most the plots may take
+  p.left_width = 10000;  // at most half the window
+  const FrameLayout clamped = computeLayout(1280, 800, p);
+  EXPECT_FLOAT_EQ(clamped.plot_size.y, 800 * LayoutPrefs::kMaxPlotFraction);
+  EXPECT_FLOAT_EQ(clamped.control_size.x, 640.f);
+  EXPECT_GE(clamped.view_h, 1);
 }
 
 }  // namespace
