@@ -26,12 +26,22 @@ void recordCut(UiModel& m, std::string_view what, ImVec2 min, ImVec2 max, float 
   m.clipped.push_back(std::move(c));
 }
 
-/// printf into a fixed buffer (the panels' lines are short; a longer one is cut, and audited as
-/// what it is).
-template <std::size_t N>
-const char* vformat(char (&buf)[N], const char* fmt, va_list ap) {
-  std::vsnprintf(buf, N, fmt, ap);
-  return buf;
+/// A line of text printf-formatted into a fixed buffer (the panels' lines are short; a longer one
+/// is cut, and audited as what it is), in `col` (nullptr: the style's), audited.
+void textV(UiModel& m, const ImVec4* col, const char* fmt, va_list ap) {
+  char buf[512];
+  std::vsnprintf(buf, sizeof buf, fmt, ap);
+  if (col != nullptr) ImGui::PushStyleColor(ImGuiCol_Text, *col);
+  ImGui::TextUnformatted(buf);
+  if (col != nullptr) ImGui::PopStyleColor();
+  auditItem(m, buf);
+}
+
+/// Wrapped text in `col` (nullptr: the style's).
+void wrappedV(const ImVec4* col, const char* fmt, va_list ap) {
+  if (col != nullptr) ImGui::PushStyleColor(ImGuiCol_Text, *col);
+  ImGui::TextWrappedV(fmt, ap);
+  if (col != nullptr) ImGui::PopStyleColor();
 }
 
 }  // namespace
@@ -68,77 +78,60 @@ void auditFit(UiModel& m, std::string_view what, float text_w, float room) {
 }
 
 void text(UiModel& m, const char* fmt, ...) {
-  char buf[512];
   va_list ap;
   va_start(ap, fmt);
-  const char* s = vformat(buf, fmt, ap);
+  textV(m, nullptr, fmt, ap);
   va_end(ap);
-  ImGui::TextUnformatted(s);
-  auditItem(m, s);
 }
 
 void colorText(UiModel& m, const ImVec4& col, const char* fmt, ...) {
-  char buf[512];
   va_list ap;
   va_start(ap, fmt);
-  const char* s = vformat(buf, fmt, ap);
+  textV(m, &col, fmt, ap);
   va_end(ap);
-  ImGui::PushStyleColor(ImGuiCol_Text, col);
-  ImGui::TextUnformatted(s);
-  ImGui::PopStyleColor();
-  auditItem(m, s);
 }
 
 void dimText(UiModel& m, const char* fmt, ...) {
-  char buf[512];
   va_list ap;
   va_start(ap, fmt);
-  const char* s = vformat(buf, fmt, ap);
+  textV(m, &kDim, fmt, ap);
   va_end(ap);
-  ImGui::PushStyleColor(ImGuiCol_Text, kDim);
-  ImGui::TextUnformatted(s);
-  ImGui::PopStyleColor();
-  auditItem(m, s);
 }
 
 void wrapped(const char* fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
-  ImGui::TextWrappedV(fmt, ap);
+  wrappedV(nullptr, fmt, ap);
   va_end(ap);
 }
 
 void dimWrapped(const char* fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
-  ImGui::PushStyleColor(ImGuiCol_Text, kDim);
-  ImGui::TextWrappedV(fmt, ap);
-  ImGui::PopStyleColor();
+  wrappedV(&kDim, fmt, ap);
   va_end(ap);
 }
 
-bool button(UiModel& m, std::string_view id, const char* label) {
-  const bool pressed = ImGui::Button(label);
+namespace {
+/// Notes and audits the last item under `id` ("kind:name"); returns `r`.
+bool noted(UiModel& m, std::string_view id, bool r) {
   const auto colon = id.find(':');
   note(m, id.substr(0, colon), colon == std::string_view::npos ? "" : id.substr(colon + 1));
   auditItem(m, id);
-  return pressed;
+  return r;
+}
+}  // namespace
+
+bool button(UiModel& m, std::string_view id, const char* label) {
+  return noted(m, id, ImGui::Button(label));
 }
 
 bool smallButton(UiModel& m, std::string_view id, const char* label) {
-  const bool pressed = ImGui::SmallButton(label);
-  const auto colon = id.find(':');
-  note(m, id.substr(0, colon), colon == std::string_view::npos ? "" : id.substr(colon + 1));
-  auditItem(m, id);
-  return pressed;
+  return noted(m, id, ImGui::SmallButton(label));
 }
 
 bool checkbox(UiModel& m, std::string_view id, const char* label, bool* v) {
-  const bool changed = ImGui::Checkbox(label, v);
-  const auto colon = id.find(':');
-  note(m, id.substr(0, colon), colon == std::string_view::npos ? "" : id.substr(colon + 1));
-  auditItem(m, id);
-  return changed;
+  return noted(m, id, ImGui::Checkbox(label, v));
 }
 
 bool requestButton(UiModel& m, const desk::RequestInfo& r, const char* label) {
