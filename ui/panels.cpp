@@ -369,8 +369,8 @@ void runPanel(UiModel& m, UiRequests& req) {
     req.push(desk::LoadScenario{m.scenario_edit});
 
   section(m, "outputs");
-  dimWrapped("a name without a folder is written to %s",
-             m.output_dir.empty() ? "the working folder" : m.output_dir.c_str());
+  if (!m.output_dir.empty())  // the desktop's (a headless screenshot has none)
+    dimWrapped("a name without a folder is written to %s", m.output_dir.c_str());
   if (fieldAndButton(m, "##export", "file name", m.export_edit, desk::infoOf<desk::ExportLog>(),
                      r.exporting ? "exporting..." : nullptr))
     if (!r.exporting) req.push(desk::ExportLog{m.export_edit});
