@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates the README's figures in docs/ from the shipped scenarios and sweeps:
+#   docs/screenshot.png                            the default scenario's last frame (--screenshot)
 #   docs/compare_presses.png                       forcelab compare of three presses
 #   docs/replay_session.png                        a recorded session replayed with 4 strategies
 #   docs/sweep_integral_kfi_kv.png                 assets/sweeps/integral_kfi_kv.yaml
@@ -7,8 +8,9 @@
 #   docs/sweep_proportional_kfp_torque_scale.png   assets/sweeps/proportional_kfp_torque_scale.yaml
 # The runs go to out/figures (results.csv, logs, the sweeps' timings); each sweep prints its time.
 #
-#   scripts/figures.sh [BUILD_DIR] [NAME...]   (default: build, every figure; NAME: compare or a
-#                                               sweep's name, e.g. integral_kfi_kv)
+#   scripts/figures.sh [BUILD_DIR] [NAME...]   (default: build, every figure; NAME: screenshot,
+#                                               compare, replay or a sweep's name, e.g.
+#                                               integral_kfi_kv)
 # JOBS sets the sweeps' --jobs (default 2). Needs BUILD_DIR/bin/forcelab (the Release build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,12 +21,18 @@ forcelab="$build/bin/forcelab"
 JOBS=${JOBS:-2}
 out=out/figures
 names=("$@")
-[ ${#names[@]} -gt 0 ] || names=(compare replay integral_kfi_kv impact_kfp_stiffness
+[ ${#names[@]} -gt 0 ] || names=(screenshot compare replay integral_kfi_kv impact_kfp_stiffness
   proportional_kfp_torque_scale)
 mkdir -p "$out" docs
 
 for name in "${names[@]}"; do
-  if [ "$name" = compare ]; then
+  if [ "$name" = screenshot ]; then
+    # The README's command: the desktop's layout, rendered offscreen through OSMesa at 1280x800.
+    rm -rf "${out:?}/default"
+    "$forcelab" --headless --scenario assets/scenarios/default.yaml --out "$out/default" \
+      --screenshot docs/screenshot.png
+    echo "figures: docs/screenshot.png"
+  elif [ "$name" = compare ]; then
     for s in integral proportional impact; do
       rm -rf "${out:?}/$s"
       "$forcelab" --headless --scenario "assets/scenarios/$s.yaml" --out "$out/$s"
