@@ -7,6 +7,7 @@
 #include <string>
 
 #include "control/model/paper_signals.hpp"
+#include "control/stack/commands.hpp"
 
 namespace forcelab::app::analysis {
 
@@ -275,8 +276,8 @@ std::vector<std::size_t> eventRows(const RunSignals& s, ExpectEvent e) {
   switch (e) {
     case ExpectEvent::kSwitch:
     case ExpectEvent::kGains: {
-      const auto want = static_cast<std::uint8_t>(e == ExpectEvent::kSwitch ? LogEvent::kSwitch
-                                                                            : LogEvent::kGains);
+      const auto want = static_cast<std::uint8_t>(
+          e == ExpectEvent::kSwitch ? control::act::Event::kSwitch : control::act::Event::kGains);
       for (std::size_t j = 0; j < s.event.size() && j < n; ++j)
         if (s.event[j] == want) rows.push_back(j);
       break;

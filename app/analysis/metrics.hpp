@@ -58,7 +58,7 @@ struct RunSignals {
   std::array<std::vector<float>, control::kMaxJoints> tau;
   std::array<std::vector<float>, 6> refp;
   bool all_signals = false;
-  /// The log's `event` column (LogEvent) per row: empty when the source has none (a log.csv read
+  /// The log's `event` column (control::act::Event) per row: empty when the source has none (a log.csv read
   /// back), so only what the other columns say is known of the events.
   std::vector<std::uint8_t> event;
   /// Every safety stop's first row and reason, in order (the safety column became set).

@@ -45,7 +45,7 @@ enum class ExpectStat : std::uint8_t { kMean, kMin, kMax, kRms, kStd, kFinal };
 inline constexpr std::array<std::string_view, 6> kExpectStatNames = {"mean", "min", "max",
                                                                      "rms",  "std", "final"};
 
-/// What happened in a run, as the log records it (LogEvent rows, SHybrid, contact, safety).
+/// What happened in a run, as the log records it (act::Event rows, SHybrid, contact, safety).
 enum class ExpectEvent : std::uint8_t {
   kSwitch,       // a strategy switch (a `controller` event; the log's switch rows)
   kGains,        // a gain change (a `gains` event; the log's gains rows)

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "app/analysis/expect_eval.hpp"
+#include "control/stack/commands.hpp"
 
 namespace forcelab::app {
 
@@ -77,7 +78,7 @@ void LiveExpectations::update(const RunLog& log, double t_now, bool script_playi
       for (std::uint64_t i = log.written(); i > log.first(); --i) {
         if (!log.read(i - 1, r)) break;
         if (r.t < hint - 1.0) break;
-        if (r.event == static_cast<std::uint8_t>(LogEvent::kScript)) {
+        if (r.event == static_cast<std::uint8_t>(control::act::Event::kScript)) {
           j.base_row = i - 1;
           j.base_t = r.t;
           j.rebased = true;

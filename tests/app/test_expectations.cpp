@@ -10,6 +10,7 @@
 #include "app/analysis/expect_eval.hpp"
 #include "app/config/scenario.hpp"
 #include "common/run_forcelab.hpp"
+#include "control/stack/commands.hpp"
 
 namespace ft = forcelab::testing;
 namespace app = forcelab::app;
@@ -131,7 +132,8 @@ struct Synth {
   an::RunSignals s;
   explicit Synth(bool all = true) { s.all_signals = all; }
   void row(double t, float fz, bool contact = false, std::uint8_t shybrid = 0,
-           forcelab::app::LogEvent ev = forcelab::app::LogEvent::kNone, const char* safety = "") {
+           forcelab::control::act::Event ev = forcelab::control::act::Event::kNone,
+           const char* safety = "") {
     forcelab::app::LogRow r;
     r.t = t;
     r.true_forc[2] = fz;
@@ -208,9 +210,9 @@ TEST(Expectations, EndRelativeWindows) {
 TEST(Expectations, EventRelativeWindows) {
   Synth x;
   for (int k = 0; k <= 400; ++k)
-    x.row(
-        k / 100.0, static_cast<float>(k), false, 0,
-        (k == 120 || k == 250) ? forcelab::app::LogEvent::kSwitch : forcelab::app::LogEvent::kNone);
+    x.row(k / 100.0, static_cast<float>(k), false, 0,
+          (k == 120 || k == 250) ? forcelab::control::act::Event::kSwitch
+                                 : forcelab::control::act::Event::kNone);
   EXPECT_DOUBLE_EQ(
       measured("  - {signal: TrueForc, axis: z, stat: max, after: switch, from: 0, to: 0.1, "
                "min: 0}\n",
@@ -264,7 +266,7 @@ TEST(Expectations, CountsAndEventsFromTheLog) {
 TEST(Expectations, SafetyStopNoneOrANamedReasonInAWindow) {
   Synth x;
   for (int k = 0; k <= 400; ++k)
-    x.row(k / 100.0, 1.0F, true, 4, forcelab::app::LogEvent::kNone,
+    x.row(k / 100.0, 1.0F, true, 4, forcelab::control::act::Event::kNone,
           k >= 300 ? "measured force limit" : "");
   const auto r = judge(
       "  - {safety_stop: none}\n"
