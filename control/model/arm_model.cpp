@@ -10,6 +10,7 @@
 #include "control/model/arm_model.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace forcelab::control {
 
@@ -20,25 +21,29 @@ Mat3 parallelAxis(double mass, const Vec3& r) {
   return mass * (r.squaredNorm() * Mat3::Identity() - r * r.transpose());
 }
 
-/// World-frame quantities one dynamics pass needs per link (all on the stack).
-struct LinkWorld {
-  std::array<Vec3, kMaxJoints> c;  // centre of mass, world
-  std::array<Mat3, kMaxJoints> I;  // inertia about the centre of mass, world axes
-};
+/// The links' world centres of mass (d.com_w), once per forward-kinematics pass.
+void linkComs(const ArmModel& m, ArmData& d) {
+  if (d.com_pass == d.fk_pass) return;
+  for (int i = 0; i < m.nj; ++i) d.com_w[i] = d.link_pose[i] * m.link[i].com;
+  d.com_pass = d.fk_pass;
+}
 
-void linkWorld(const ArmModel& m, const ArmData& d, LinkWorld& lw) {
+/// ... and their inertias about them in world axes (d.inertia_w), R I R^T, once per pass.
+void linkInertias(const ArmModel& m, ArmData& d) {
+  linkComs(m, d);
+  if (d.inertia_pass == d.fk_pass) return;
   for (int i = 0; i < m.nj; ++i) {
-    const Mat3 R = d.link_pose[i].linear();
-    lw.c[i] = d.link_pose[i] * m.link[i].com;
-    lw.I[i] = R * m.link[i].inertia * R.transpose();
+    const Mat3& R = d.link_pose[i].linear();
+    d.inertia_w[i].noalias() = R * m.link[i].inertia * R.transpose();
   }
+  d.inertia_pass = d.fk_pass;
 }
 
 /// Forward recursion (velocities, accelerations of joint origins and centres of mass) from the
 /// current d.z / d.p. `a0` is the base's linear acceleration (-gravity for the gravity trick);
 /// `qdd` may be null (zero accelerations).
-void forwardRecursion(const ArmModel& m, ArmData& d, const LinkWorld& lw, const VecJ& qd,
-                      const VecJ* qdd, const Vec3& a0) {
+void forwardRecursion(const ArmModel& m, ArmData& d, const VecJ& qd, const VecJ* qdd,
+                      const Vec3& a0) {
   Vec3 w_prev = Vec3::Zero(), dw_prev = Vec3::Zero(), a_prev = a0, p_prev = Vec3::Zero();
   for (int i = 0; i < m.nj; ++i) {
     const Vec3& z = d.z[i];
@@ -47,7 +52,7 @@ void forwardRecursion(const ArmModel& m, ArmData& d, const LinkWorld& lw, const 
     d.w[i] = w_prev + z * qd[i];
     d.dw[i] = dw_prev + w_prev.cross(z * qd[i]);
     if (qdd != nullptr) d.dw[i] += z * (*qdd)[i];
-    const Vec3 rc = lw.c[i] - d.p[i];
+    const Vec3 rc = d.com_w[i] - d.p[i];
     d.ac[i] = d.a[i] + d.dw[i].cross(rc) + d.w[i].cross(d.w[i].cross(rc));
     w_prev = d.w[i];
     dw_prev = d.dw[i];
@@ -95,6 +100,8 @@ void ArmData::resize(int nj) {
   A.compute(Mat6::Identity());
   rcond = 1;
   singular = false;
+  fk_pass = 0;
+  com_pass = inertia_pass = mass_pass = ~std::uint64_t{0};
 }
 
 ArmModel buildModel(const ArmDescription& desc) {
@@ -108,6 +115,15 @@ ArmModel buildModel(const ArmDescription& desc) {
     m.joint_origin[i] = j.origin;
     const double n = j.axis.norm();
     m.axis[i] = n > 0.0 ? Vec3(j.axis / n) : Vec3(Vec3::UnitZ());
+    m.axis_kind[i] = 3;
+    m.axis_sign[i] = 1.0;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(std::abs(m.axis[i][k]) - 1.0) == 0.0) {
+        m.axis_kind[i] = static_cast<std::int8_t>(k);
+        m.axis_sign[i] = m.axis[i][k] > 0 ? 1.0 : -1.0;
+        m.axis[i] = m.axis_sign[i] * Vec3::Unit(k);
+      }
+    }
     m.link[i] = j.inertial;
     m.torque_limit[i] = j.effort;
     m.velocity_limit[i] = j.velocity;
@@ -129,17 +145,35 @@ ArmData makeData(const ArmModel& m) {
 }
 
 void forwardKinematics(const ArmModel& m, ArmData& d, const VecJ& q) {
-  Iso3 T = Iso3::Identity();
+  Mat3 R = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
   for (int i = 0; i < m.nj; ++i) {
-    T = T * m.joint_origin[i];
-    // The joint frame's origin lies on the axis: rotate about it.
-    T.linear() = T.linear() * Eigen::AngleAxisd(q[i], m.axis[i]).toRotationMatrix();
-    d.link_pose[i] = T;
-    d.z[i] = T.linear() * m.axis[i];
-    d.p[i] = T.translation();
+    const Iso3& O = m.joint_origin[i];
+    p += R * O.translation();
+    const Mat3 Ro = R * O.linear();
+    // The joint frame's origin lies on the axis: rotate about it. About a frame axis k the
+    // rotation mixes the other two columns (a, b) = (k+1, k+2 mod 3): a' = c a + s b,
+    // b' = c b - s a; any other axis by Rodrigues' formula.
+    const double s = std::sin(q[i]) * m.axis_sign[i], c = std::cos(q[i]);
+    const int k = m.axis_kind[i];
+    if (k < 3) {
+      const int ia = (k + 1) % 3, ib = (k + 2) % 3;
+      R.col(k) = Ro.col(k);
+      R.col(ia) = c * Ro.col(ia) + s * Ro.col(ib);
+      R.col(ib) = c * Ro.col(ib) - s * Ro.col(ia);
+      d.z[i] = m.axis_sign[i] * R.col(k);
+    } else {
+      R.noalias() = Ro * Eigen::AngleAxisd(q[i], m.axis[i]).toRotationMatrix();
+      d.z[i] = R * m.axis[i];
+    }
+    d.link_pose[i].linear() = R;
+    d.link_pose[i].translation() = p;
+    d.p[i] = p;
   }
+  const Iso3& T = d.link_pose[m.nj > 0 ? m.nj - 1 : 0];
   d.sensor_pose = T * m.link6_to_sensor;
   d.tool_pose = T * m.link6_to_tool;
+  ++d.fk_pass;
 }
 
 void computeJacobian(const ArmModel& m, ArmData& d) {
@@ -149,6 +183,65 @@ void computeJacobian(const ArmModel& m, ArmData& d) {
     d.J.block<3, 1>(0, i) = d.z[i].cross(pt - d.p[i]);
     d.J.block<3, 1>(3, i) = d.z[i];
   }
+}
+
+bool Cholesky6::compute(const Mat6& A) noexcept {
+  norm1_ = A.cwiseAbs().colwise().sum().maxCoeff();
+  Mat6 L = Mat6::Zero();
+  Vec6 inv_diag;
+  ok_ = std::isfinite(norm1_);
+  // Fixed 6 x 6 loops, unrolled: the triangular bounds would otherwise keep them loops.
+#pragma GCC unroll 6
+  for (int j = 0; j < 6; ++j) {
+    if (!ok_) break;
+    double s = A(j, j);
+    for (int k = 0; k < j; ++k) s -= L(j, k) * L(j, k);
+    if (!(s > 0)) {
+      ok_ = false;
+      break;
+    }
+    const double ljj = std::sqrt(s), inv = 1.0 / ljj;
+    L(j, j) = ljj;
+    inv_diag[j] = inv;
+    for (int i = j + 1; i < 6; ++i) {
+      double t = A(i, j);
+      for (int k = 0; k < j; ++k) t -= L(i, k) * L(j, k);
+      L(i, j) = t * inv;
+    }
+  }
+  if (!ok_) {
+    inv_.setIdentity();
+    rcond_ = 0;
+    return false;
+  }
+  // L^-1 (lower triangular), then A^-1 = L^-T L^-1 from the triangles only (its upper triangle,
+  // mirrored): 56 products where a full product takes 216.
+  Mat6 Li = Mat6::Zero();
+#pragma GCC unroll 6
+  for (int j = 0; j < 6; ++j) {
+    Li(j, j) = inv_diag[j];
+#pragma GCC unroll 6
+    for (int i = j + 1; i < 6; ++i) {
+      double t = 0;
+#pragma GCC unroll 6
+      for (int k = j; k < i; ++k) t -= L(i, k) * Li(k, j);
+      Li(i, j) = t * inv_diag[i];
+    }
+  }
+#pragma GCC unroll 6
+  for (int j = 0; j < 6; ++j) {
+#pragma GCC unroll 6
+    for (int i = 0; i <= j; ++i) {
+      double t = 0;
+#pragma GCC unroll 6
+      for (int k = j; k < 6; ++k) t += Li(k, i) * Li(k, j);
+      inv_(i, j) = t;
+      inv_(j, i) = t;
+    }
+  }
+  const double r = 1.0 / (norm1_ * inv_.cwiseAbs().colwise().sum().maxCoeff());
+  rcond_ = std::isfinite(r) ? r : 0.0;
+  return true;
 }
 
 void factorTaskJacobian(ArmData& d, const Mat3& R, AxisSet axes, double min_rcond) {
@@ -171,7 +264,7 @@ void factorTaskJacobian(ArmData& d, const Mat3& R, AxisSet axes, double min_rcon
     return;
   }
   d.A.compute(A);
-  d.rcond = d.A.info() == Eigen::Success ? d.A.rcond() : 0.0;
+  d.rcond = d.A.rcond();
   d.singular = !(d.rcond >= min_rcond);
   if (d.singular) {
     // Damped least squares: (Jt Jt^T + lambda^2 I)^-1 keeps every solve bounded; lambda^2 is the
@@ -200,18 +293,18 @@ Vec6 taskWrenchFor(const ArmData& d, const VecJ& tau) {
 }
 
 void rnea(const ArmModel& m, ArmData& d, const VecJ& qd, const VecJ& qdd, bool with_gravity) {
-  LinkWorld lw;
-  linkWorld(m, d, lw);
+  linkInertias(m, d);
   const Vec3 a0 = with_gravity ? Vec3(-m.gravity) : Vec3(Vec3::Zero());
-  forwardRecursion(m, d, lw, qd, &qdd, a0);
+  forwardRecursion(m, d, qd, &qdd, a0);
   d.tau.resize(m.nj);
   Vec3 f_next = Vec3::Zero(), n_next = Vec3::Zero();
   for (int i = m.nj - 1; i >= 0; --i) {
     const Vec3 F = m.link[i].mass * d.ac[i];
-    const Vec3 N = lw.I[i] * d.dw[i] + d.w[i].cross(lw.I[i] * d.w[i]);
+    const Mat3& I = d.inertia_w[i];
+    const Vec3 N = I * d.dw[i] + d.w[i].cross(I * d.w[i]);
     d.f[i] = F + f_next;
     // Moment about joint origin p_i of everything from link i outwards.
-    d.n[i] = N + (lw.c[i] - d.p[i]).cross(F) + n_next;
+    d.n[i] = N + (d.com_w[i] - d.p[i]).cross(F) + n_next;
     if (i + 1 < m.nj) d.n[i] += (d.p[i + 1] - d.p[i]).cross(f_next);
     d.tau[i] = d.z[i].dot(d.n[i]);
     f_next = d.f[i];
@@ -222,44 +315,52 @@ void rnea(const ArmModel& m, ArmData& d, const VecJ& qd, const VecJ& qdd, bool w
 void gravity(const ArmModel& m, ArmData& d) {
   // Static case of the Newton-Euler recursion: the moment about p_i the joint must supply is
   // n_i = sum_{k >= i} (c_k - p_i) x (-m_k g) = (sum m_k c_k - (sum m_k) p_i) x (-g). O(n).
+  linkComs(m, d);
   d.g.resize(m.nj);
   double msum = 0.0;           // sum of m_k over links i..n
   Vec3 mc_acc = Vec3::Zero();  // sum of m_k * c_k over links i..n
   for (int i = m.nj - 1; i >= 0; --i) {
     const double mk = m.link[i].mass;
     msum += mk;
-    mc_acc += mk * (d.link_pose[i] * m.link[i].com);
+    mc_acc += mk * d.com_w[i];
     const Vec3 n = (mc_acc - msum * d.p[i]).cross(-m.gravity);
     d.g[i] = d.z[i].dot(n);
   }
 }
 
 void massMatrix(const ArmModel& m, ArmData& d) {
-  // Composite rigid body algorithm in the world frame. Body C_i = links i..n, with mass mc,
-  // centre of mass cc and inertia Ic about cc. A unit acceleration of joint i (at rest) gives C_i
-  // the wrench F = mc z_i x (cc - p_i), N = Ic z_i (about cc); M(j, i) = z_j . (moment about p_j).
+  // Composite rigid body algorithm in the world frame, about the world origin. Body C_i = links
+  // i..n: mass mc, first moment h = sum m_k c_k, inertia Io about the origin (Io = sum I_k +
+  // m_k (|c_k|^2 1 - c_k c_k^T)). Joint i as a Pluecker line (z_i, s_i = p_i x z_i): a unit
+  // acceleration of it (at rest) is the twist (omega, v_o) = (z_i, s_i) at the origin, and C_i's
+  // wrench F = mc s_i + z_i x h, N0 = Io z_i + h x s_i (about the origin). Joint j sees
+  // M(j, i) = z_j . (N0 - p_j x F) = z_j . N0 + s_j . F: six products an entry. (Terms of
+  // m |c|^2 cancel in the wrist's entries: relative rounding of about 1e-13 there, far inside
+  // every use and the KDL cross-check's 1e-10.)
+  if (d.mass_pass == d.fk_pass) return;
+  linkInertias(m, d);
   d.M.resize(m.nj, m.nj);
+  std::array<Vec3, kMaxJoints> s;  // p_j x z_j
+  for (int j = 0; j < m.nj; ++j) s[j] = d.p[j].cross(d.z[j]);
   double mc = 0.0;
-  Vec3 cc = Vec3::Zero();
-  Mat3 Ic = Mat3::Zero();
+  Vec3 h = Vec3::Zero();
+  Mat3 Io = Mat3::Zero();
   for (int i = m.nj - 1; i >= 0; --i) {
-    const Mat3 R = d.link_pose[i].linear();
     const double mi = m.link[i].mass;
-    const Vec3 ci = d.link_pose[i] * m.link[i].com;
-    const Mat3 Ii = R * m.link[i].inertia * R.transpose();
-    const double mt = mc + mi;
-    const Vec3 ct = mt > 0.0 ? Vec3((mc * cc + mi * ci) / mt) : Vec3(Vec3::Zero());
-    Ic = Ic + parallelAxis(mc, cc - ct) + Ii + parallelAxis(mi, ci - ct);
-    mc = mt;
-    cc = ct;
-    const Vec3 F = mc * d.z[i].cross(cc - d.p[i]);
-    const Vec3 N = Ic * d.z[i];
+    const Vec3& ci = d.com_w[i];
+    mc += mi;
+    h += mi * ci;
+    Io += d.inertia_w[i] + parallelAxis(mi, ci);
+    const Vec3& z = d.z[i];
+    const Vec3 F = mc * s[i] + z.cross(h);
+    const Vec3 N0 = Io * z + h.cross(s[i]);
     for (int j = 0; j <= i; ++j) {
-      const double v = d.z[j].dot(N + (cc - d.p[j]).cross(F));
+      const double v = d.z[j].dot(N0) + s[j].dot(F);
       d.M(j, i) = v;
       d.M(i, j) = v;
     }
   }
+  d.mass_pass = d.fk_pass;
 }
 
 void cartesianInertia(ArmData& d) {
@@ -270,8 +371,11 @@ void cartesianInertia(ArmData& d) {
   Linv.noalias() = d.JMinv * d.Jt.transpose();
   for (int i = 0; i < kAxes; ++i)
     if (((d.axes >> i) & 1u) == 0) Linv(i, i) = 1.0;
-  const Eigen::LLT<Mat6> Ll(Linv);
-  d.Lambda = Ll.solve(Mat6::Identity());
+  Cholesky6 Ll;
+  if (Ll.compute(Linv))
+    d.Lambda = Ll.inverse();
+  else
+    d.Lambda.setConstant(std::numeric_limits<double>::quiet_NaN());  // callers fall back on it
   for (int i = 0; i < kAxes; ++i)
     if (((d.axes >> i) & 1u) == 0) d.Lambda(i, i) = 0.0;
   const Mat6 L = 0.5 * (d.Lambda + d.Lambda.transpose());
@@ -301,9 +405,8 @@ VecJ solveTaskAccel(ArmData& d, const Vec6& v, const VecJ& u0) {
 
 void jdotQdot(const ArmModel& m, ArmData& d, const VecJ& qd) {
   // Tool-point acceleration with qdd = 0 and no gravity is exactly Jdot * qd.
-  LinkWorld lw;
-  linkWorld(m, d, lw);
-  forwardRecursion(m, d, lw, qd, nullptr, Vec3::Zero());
+  linkComs(m, d);
+  forwardRecursion(m, d, qd, nullptr, Vec3::Zero());
   const int l = m.nj - 1;
   const Vec3 r = d.tool_pose.translation() - d.p[l];
   d.jdot_qdot.head<3>() = d.a[l] + d.dw[l].cross(r) + d.w[l].cross(d.w[l].cross(r));

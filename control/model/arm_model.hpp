@@ -27,6 +27,11 @@ struct ArmModel {
   int nj = 0;                                 // joints, 1..kMaxJoints
   std::array<Iso3, kMaxJoints> joint_origin;  // parent link -> joint frame at q = 0
   std::array<Vec3, kMaxJoints> axis;          // in joint frame
+  /// The axis as forwardKinematics turns about it: 0, 1, 2 for +-x, +-y, +-z of the joint frame
+  /// (every shipped arm; a rotation about a frame axis mixes two columns), 3 for any other axis
+  /// (Rodrigues' formula); axis_sign is -1 for a negative frame axis.
+  std::array<std::int8_t, kMaxJoints> axis_kind{};
+  std::array<double, kMaxJoints> axis_sign{};
   /// Link inertias for dynamics; the last link includes the sensor and the end effector (rigidly
   /// fixed beyond it).
   std::array<Inertial, kMaxJoints> link;
@@ -39,12 +44,40 @@ struct ArmModel {
   Vec3 tool_com_sensor = Vec3::Zero();      // m, in the sensor frame
 };
 
+/// The inverse of a symmetric positive definite 6 x 6 matrix A through its Cholesky factor
+/// A = L L^T, in fixed loops (Eigen's LLT works through dynamic-size blocks: slower at this size),
+/// and its reciprocal condition number in the 1-norm, 1 / (|A|_1 |A^-1|_1), exact (Eigen's
+/// estimate is a lower bound of |A^-1|_1 that takes several solves). A solve is then one
+/// product with A^-1 (36 independent products instead of two chains of triangular
+/// substitutions); its error, about cond(A) times the rounding as the substitutions', stays
+/// below 1e-8 relative where the factorization is used undamped (rcond >= kSingularRcond).
+/// Real-time safe.
+class Cholesky6 {
+ public:
+  /// False (and rcond() 0) when A is not positive definite or not finite.
+  bool compute(const Mat6& A) noexcept;
+  [[nodiscard]] Vec6 solve(const Vec6& b) const noexcept { return inv_ * b; }
+  [[nodiscard]] double rcond() const noexcept { return rcond_; }
+  [[nodiscard]] bool ok() const noexcept { return ok_; }
+  [[nodiscard]] const Mat6& inverse() const noexcept { return inv_; }
+
+ private:
+  Mat6 inv_ = Mat6::Identity();
+  double norm1_ = 1, rcond_ = 1;
+  bool ok_ = true;
+};
+
 /// Task axes a law may control, as a bit mask (bit i: axis i of x y z rx ry rz). An arm of fewer
 /// than six joints reaches only some of them; the others are kept out of control.
 using AxisSet = std::uint8_t;
 inline constexpr AxisSet kAllAxes = 0x3f;
 
 struct ArmData {
+  /// forwardKinematics() calls so far. The quantities every dynamics routine shares (the links'
+  /// world centres of mass and inertias, the mass matrix) are computed at most once per pose:
+  /// each remembers the pass it was computed in, and a second call in the same pass reuses it
+  /// (so a cycle computes D(q) once, whoever asks first). Only forwardKinematics changes poses.
+  std::uint64_t fk_pass = 0;
   std::array<Iso3, kMaxJoints> link_pose;  // world <- link i frame
   Iso3 sensor_pose = Iso3::Identity();     // world <- sensor frame
   Iso3 tool_pose = Iso3::Identity();       // world <- tool point
@@ -58,10 +91,10 @@ struct ArmData {
   AxisSet axes = kAllAxes;  // the controlled task axes
   /// Cholesky factor of A = Jt Jt^T (plus the identity on uncontrolled axes, so A stays 6 x 6
   /// and invertible, and plus lambda^2 I near a singularity: damped least squares).
-  Eigen::LLT<Mat6> A;
-  /// Singularity measure: Eigen's estimate of the reciprocal condition number of Jt Jt^T
-  /// (1-norm), about (sigma_min / sigma_max)^2 of Jt. 1 for a perfectly conditioned arm, 0 at a
-  /// singularity. Costs a fraction of an SVD (one 6 x 6 Cholesky and two triangular solves).
+  Cholesky6 A;
+  /// Singularity measure: the reciprocal condition number of Jt Jt^T (1-norm, Cholesky6), about
+  /// (sigma_min / sigma_max)^2 of Jt. 1 for a perfectly conditioned arm, 0 at a singularity.
+  /// Costs a fraction of an SVD (one 6 x 6 Cholesky and its inverse).
   double rcond = 0;
   bool singular = false;       // rcond below the threshold given to factorTaskJacobian
   Mat6 Lambda = Mat6::Zero();  // task-frame Cartesian inertia, output of cartesianInertia()
@@ -69,6 +102,12 @@ struct ArmData {
 
   // RNEA scratch
   std::array<Vec3, kMaxJoints> w, dw, a, ac, f, n, z, p;
+  // Per-pass caches (valid while their pass equals fk_pass): world centre of mass and world-axes
+  // inertia about it of each link; the pass massMatrix() last ran in.
+  std::array<Vec3, kMaxJoints> com_w;
+  std::array<Mat3, kMaxJoints> inertia_w;
+  std::uint64_t com_pass = ~std::uint64_t{0}, inertia_pass = ~std::uint64_t{0},
+                mass_pass = ~std::uint64_t{0};
 
   /// Sized for an arm of `nj` joints (the constructor of a cycle's data; allocation-free).
   void resize(int nj);
@@ -117,7 +156,8 @@ inline VecJ jointTorquesFor(const ArmData& d, const Vec6& f) { return d.Jt.trans
 void rnea(const ArmModel& m, ArmData& d, const VecJ& qd, const VecJ& qdd, bool with_gravity = true);
 /// Gravity torques g(q) at the present poses into d.g (gravcomp, eq. 9).
 void gravity(const ArmModel& m, ArmData& d);
-/// Joint-space inertia D(q) at the present poses into d.M.
+/// Joint-space inertia D(q) at the present poses into d.M (composite rigid bodies, O(n^2)). Once
+/// per pose: a second call after the same forwardKinematics() returns at once.
 void massMatrix(const ArmModel& m, ArmData& d);
 /// Each joint's effective inertia, 1 / (D^-1)_jj: what joint j sees when every other joint is free
 /// (at most D_jj; much less where joints are coupled, e.g. two nearly parallel axes whose

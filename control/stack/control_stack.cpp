@@ -43,6 +43,7 @@ std::string ControlStack::configure(const ArmModel* model, const StackConfig& cf
   data_ = makeData(*model);
   state_ = CycleState{};
   state_.model = model_;
+  state_.interp_tick = 1;
   state_.R = cfg_.world_to_task.linear().transpose();
   {
     // Half the sampled-damping bound of the longest velocity window (free_axis.hpp).
@@ -57,8 +58,7 @@ std::string ControlStack::configure(const ArmModel* model, const StackConfig& cf
   return {};
 }
 
-void ControlStack::sense(double t, const VecJ& q) noexcept {
-  const auto t0 = Clock::now();
+Clock::time_point ControlStack::sense(double t, const VecJ& q, Clock::time_point t0) noexcept {
   state_.t = t;
   state_.dt = dt_;
   state_.q = q;
@@ -100,7 +100,9 @@ void ControlStack::sense(double t, const VecJ& q) noexcept {
   }
   z.filter_forc = lp_.update(z.mez_forc);
   z.fdot = deriv_.update(z.filter_forc);
-  setRoutine(routine_us_, Routine::kSgtoft, t3, Clock::now());
+  const auto t4 = Clock::now();
+  setRoutine(routine_us_, Routine::kSgtoft, t3, t4);
+  return t4;
 }
 
 void ControlStack::start(double t, const VecJ& q, const StrainGaugeSet* gauges) {
@@ -143,6 +145,7 @@ void ControlStack::start(double t, const VecJ& q, const StrainGaugeSet* gauges) 
   massMatrix(*model_, data_);
   safety_.setHoldInertia(effectiveJointInertia(data_));
   next_interp_t_ = t;
+  state_.interp_tick = 1;
   if (strategy_) strategy_->reset(state_, data_);
 }
 
@@ -212,9 +215,11 @@ const CycleResult& ControlStack::cycle(double t, const ResolverSample& joints) n
   const auto t_cycle = Clock::now();
   result_.to_force_mask = 0;
   const bool finite = joints.q.size() == state_.q.size() && joints.q.allFinite();
-  sense(t, finite ? joints.q : state_.q);
-  const auto t_i = Clock::now();
+  // Eight clock readings a cycle time its routines (the Timing panel): each boundary is read
+  // once, the end of one routine being the start of the next.
+  const auto t_i = sense(t, finite ? joints.q : state_.q, t_cycle);
   if (t + 1e-9 >= next_interp_t_) {
+    ++state_.interp_tick;
     interpolatorProcess();
     next_interp_t_ += interp_period_;
   }

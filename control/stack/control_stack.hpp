@@ -8,6 +8,7 @@
 // and gravity once, and every law and the safety filter use that same ArmData.
 #pragma once
 
+#include <chrono>
 #include <memory>
 
 #include "control/model/arm_model.hpp"
@@ -121,7 +122,9 @@ class ControlStack {
   const RoutineTimes& routineUs() const { return routine_us_; }
 
  private:
-  void sense(double t, const VecJ& q) noexcept;
+  /// The sensing routines from `t0` (the cycle's start); returns the clock at their end.
+  std::chrono::steady_clock::time_point sense(double t, const VecJ& q,
+                                              std::chrono::steady_clock::time_point t0) noexcept;
   void interpolatorProcess() noexcept;
   void followFilterPole() noexcept;
 

@@ -30,16 +30,20 @@ class CartesianPd final : public Tuned<CartesianPd, CartesianPdGains> {
   static constexpr std::string_view kPaperRoutine = "xg()";  // Figure 3
   static constexpr double kPaperUs = 382;
 
-  void reset(const CycleState& s, ArmData&) noexcept override { posture_.reset(s); }
+  void reset(const CycleState& s, ArmData&) noexcept override {
+    posture_.reset(s);
+    limit_.invalidate();
+  }
   void update(const CycleState& s, ArmData& d, VecJ& tau) noexcept override {
-    const Vec6 f = freeAxisLaw(g_.Kp, g_.Kv, s, d, d.axes, tau_limit_);
-    tau = jointTorquesFor(d, f) + d.g + tau_limit_;
+    const Vec6 f = freeAxisLaw(g_.Kp, g_.Kv, s, d, d.axes, limit_, f_limit_);
+    tau = jointTorquesFor(d, Vec6(f + f_limit_)) + d.g;
     if (hasNullSpace(*s.model))
       addPostureTorque(d, postureTerm(s, posture_.q_n, g_.Kn, g_.Dn), tau);
   }
 
  private:
-  VecJ tau_limit_ = VecJ::Zero(kMaxJoints);
+  FreeAxisLimit limit_;
+  Vec6 f_limit_ = Vec6::Zero();
   Posture posture_;
 };
 

@@ -23,6 +23,25 @@
 //    the limit, which is every mode of the heavy arm at any sane gain, keep exactly Kv; only the
 //    modes the loop could not damp anyway lose the excess. This is not a gain change: beyond the
 //    bound more damping only destabilises the sampled loop.
+//
+// The modal analysis in task space, and at the 150 Hz process's rate. The non-zero generalised
+// eigenvalues of (Jt^T Gv Jt, D) are those of P = K^1/2 B^T Lambda^-1 B K^1/2 (6 x 6 whatever the
+// joint count; Lambda^-1 = Jt D^-1 Jt^T, B = blockdiag(I, R) turns task into tool axes, K the free
+// axes' damping gains), and the excess damping is the task wrench -B Q B^T de on the velocity
+// error de = xdot_c - xdot_m, with Q = K^1/2 U diag((s_i - limit)+ / s_i) U^T K^1/2 from P = U
+// diag(s) U^T: the same torques as the joint-space form (D's Cholesky factor, two triangular
+// solves and an n x n eigenproblem, then a joint-rate solve for the error) with none of the
+// joint-space work. Two rules keep its cost off the cycle:
+// - Gershgorin's bound on P (its largest row sum of magnitudes) is cheap and exact as a test: no
+//   mode can be above the limit when the bound is below it, and then there is no eigenproblem and
+//   Q = 0. Pressing at the start pose (z force-controlled) the bound holds.
+// - The analysis runs on the interpolator process's ticks (CycleState::interp_tick, 150 Hz at
+//   every control rate: every second cycle at 300 Hz, every 133rd at 20 kHz), and the cycles in
+//   between apply the held Q in the tool's present axes. The modes are functions of the pose, and
+//   in one tick (6.7 ms) the pose barely moves: at the tool's 2 m/s speed limit 13 mm, at the
+//   teleop's 0.5 rad/s turn rate 3.3 mrad, against modes that change over tenths of a radian
+//   (tests/control/test_free_axis.cpp checks the held law against the exact one over a turn). A
+//   change of the free axes (which the hybrid switch makes on a tick) or of Kv refreshes at once.
 #pragma once
 
 #include <cstdint>
@@ -42,11 +61,26 @@ double sampledDampingBound(int n);
 /// (bit i: task axis i) zeroed.
 Mat6 freeAxisGain(const Vec6& k, const Mat3& R_task_tool, std::uint8_t free);
 
+/// The damping limit's state, kept by the law between cycles: the reduction Q (tool axes) from
+/// the newest modal analysis and what it was computed for.
+struct FreeAxisLimit {
+  Mat6 Q = Mat6::Zero();
+  bool active = false;  // some mode is above the limit (Q != 0)
+  std::uint64_t tick = 0;
+  bool valid = false;  // false: analyse on the next call (a reset)
+  std::uint8_t free = 0;
+  Vec6 kv = Vec6::Zero();
+  double limit = 0;
+  /// Analyses afresh on the next call (a law's reset).
+  void invalidate() noexcept { valid = false; }
+};
+
 /// The free-axis law on the axes in `free`: its task wrench (zero on the other axes; add
-/// Jt^T f + g), and in `tau_limit` the joint torques that take away the damping beyond
-/// s.mode_damping_limit (zero while no mode exceeds it, or when the limit is 0). Uses d.M (computed
-/// here) and the cycle's task Jacobian. Real-time safe.
+/// Jt^T f + g), and in `f_limit` the task wrench that takes away the damping beyond
+/// s.mode_damping_limit (zero while no mode exceeds it, or when the limit is 0). Refreshes `lim`
+/// when due (above), using d.M (massMatrix(), once per pose) and the cycle's task Jacobian.
+/// Real-time safe.
 Vec6 freeAxisLaw(const Vec6& Kp, const Vec6& Kv, const CycleState& s, ArmData& d, std::uint8_t free,
-                 VecJ& tau_limit) noexcept;
+                 FreeAxisLimit& lim, Vec6& f_limit) noexcept;
 
 }  // namespace forcelab::control

@@ -99,6 +99,7 @@ class HybridForce final : public Tuned<HybridForce<Law>, typename Law::Gains, Hy
 
   void reset(const CycleState& s, ArmData& d) noexcept override {
     posture_.reset(s);
+    limit_.invalidate();
     prev_ = s.sig.shybrid;
     f_prev_ = taskWrenchFor(d, s.tau_last - d.g);  // the wrench the previous torque held
     for (int i = 0; i < kAxes; ++i)
@@ -109,7 +110,7 @@ class HybridForce final : public Tuned<HybridForce<Law>, typename Law::Gains, Hy
     const Gains& g = this->g_;
     // eq. 25 on the free axes (free_axis.hpp), the law on the force axes.
     const auto free = static_cast<std::uint8_t>(~s.sig.shybrid.bits & d.axes & kAllAxes);
-    Vec6 f = freeAxisLaw(g.Kp, g.Kv, s, d, free, tau_limit_);
+    Vec6 f = freeAxisLaw(g.Kp, g.Kv, s, d, free, limit_, f_limit_);
     for (int i = 0; i < kAxes; ++i) {
       if (s.sig.shybrid.force(i)) {
         if (!prev_.force(i)) law_.start(i, s, g, f_prev_[i]);
@@ -118,7 +119,7 @@ class HybridForce final : public Tuned<HybridForce<Law>, typename Law::Gains, Hy
     }
     prev_ = s.sig.shybrid;
     f_prev_ = f;
-    tau = jointTorquesFor(d, f) + d.g + tau_limit_;
+    tau = jointTorquesFor(d, Vec6(f + f_limit_)) + d.g;
     if (hasNullSpace(*s.model)) addPostureTorque(d, postureTerm(s, posture_.q_n, g.Kn, g.Dn), tau);
   }
 
@@ -141,7 +142,8 @@ class HybridForce final : public Tuned<HybridForce<Law>, typename Law::Gains, Hy
   Posture posture_;
   HybridMask prev_;
   Vec6 f_prev_ = Vec6::Zero();  // the task force of the previous cycle
-  VecJ tau_limit_ = VecJ::Zero(kMaxJoints);
+  FreeAxisLimit limit_;
+  Vec6 f_limit_ = Vec6::Zero();  // the damping limit's wrench (free_axis.hpp)
 };
 
 }  // namespace forcelab::control

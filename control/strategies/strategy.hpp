@@ -47,6 +47,11 @@ struct CycleState {
   /// The largest damping per unit inertia (1/s) the free-axis law injects into one mode of the
   /// arm (free_axis.hpp); the control stack sets it from the period and eq. 27's windows. 0: none.
   double mode_damping_limit = 0;
+  /// Ticks of the interpolator process (rates.interpolator, the paper's 150 Hz) so far, counted
+  /// by the control stack from 1. What a law refreshes at that rate (the free-axis damping
+  /// limit's modal analysis) it refreshes when this changes; 0, a state no stack drives (the
+  /// tests' benches), refreshes it every call.
+  std::uint64_t interp_tick = 0;
 };
 
 inline constexpr int kMaxInternals = 4;

@@ -207,6 +207,50 @@ TEST(FreeAxis, TheOldLawIsUnstableWhereTheTurnDiverged) {
   }
 }
 
+TEST(FreeAxis, TheLimitHeldBetween150HzTicksFollowsTheExactOneOverATurn) {
+  // The damping limit's modal analysis runs on the interpolator process's ticks (every second
+  // cycle at 300 Hz) and the cycles between apply the held reduction. Over a 1 s turn of the
+  // wrist at the teleop's 0.5 rad/s (joints 4 and 5, from the pose of issue 12's divergence),
+  // every axis free so the limit acts, the held limit's wrench stays within 2.5% of the one
+  // analysed every cycle. The error is first order in the pose's motion within a tick: 3.3 mrad,
+  // against a reduction that changes by about 5 per radian there (the light wrist seen through
+  // the tool's 0.2 m lever), 1.7% measured. It cannot cost stability: the limit is half the
+  // sampled loop's bound (free_axis.hpp), so a mode held a few per cent above it keeps a margin
+  // of almost two.
+  StrategyBench b;
+  b.s.dt = kT;
+  b.s.mode_damping_limit = 0.5 * control::sampledDampingBound(5) / kT;
+  control::Vec6 kp, kv;
+  kp << 1500, 1500, 1500, 30, 30, 3;
+  kv << 60, 60, 200, 1, 1, 0.1;
+  control::FreeAxisLimit exact, held;
+  VecJ qd = VecJ::Zero(6);
+  qd[3] = 0.5;
+  qd[4] = 0.5;
+  double worst = 0, largest = 0;
+  int active = 0;
+  for (int k = 0; k < 300; ++k) {
+    const VecJ q = turnedPose() + qd * (k * kT);
+    b.setJoints(q, qd);
+    b.holdCommands();
+    b.s.xd_c.setZero();  // the turn commanded to stop: the velocity error is the whole twist
+    control::Vec6 f_exact, f_held;
+    b.s.interp_tick = 0;  // analysed every call
+    control::freeAxisLaw(kp, kv, b.s, b.d, control::kAllAxes, exact, f_exact);
+    b.s.interp_tick = 1 + static_cast<std::uint64_t>(k / 2);  // a tick every second cycle
+    control::freeAxisLaw(kp, kv, b.s, b.d, control::kAllAxes, held, f_held);
+    if (f_exact.norm() > 0) ++active;
+    largest = std::max(largest, f_exact.norm());
+    worst = std::max(worst, (f_held - f_exact).norm() / std::max(f_exact.norm(), 1e-12));
+  }
+  std::printf(
+      "[free axis] held limit over a turn: %d of 300 cycles limited, largest %.3f, worst "
+      "relative difference %.2e\n",
+      active, largest, worst);
+  EXPECT_EQ(active, 300);  // the limit acts all along the turn: the check is not vacuous
+  EXPECT_LT(worst, 0.025);
+}
+
 TEST(FreeAxis, StableOverTheWorkspace) {
   // Every pose of a grid over the arm's reach (shoulder and elbow) and the wrist's whole range
   // (joints 4 and 6 turn the tool about the forearm and its own axis, joint 5 tilts it: tool
