@@ -5,10 +5,11 @@
 #   docs/sweep_integral_kfi_kv.png                 assets/sweeps/integral_kfi_kv.yaml
 #   docs/sweep_impact_kfp_stiffness.png            assets/sweeps/impact_kfp_stiffness.yaml
 #   docs/sweep_proportional_kfp_torque_scale.png   assets/sweeps/proportional_kfp_torque_scale.yaml
+#   docs/rate_ladder.png, docs/rate_ladder_panda.png  the 10 N press at 300 Hz to 20 kHz (ladder)
 # The runs go to out/figures (results.csv, logs, the sweeps' timings); each sweep prints its time.
 #
 #   scripts/figures.sh [BUILD_DIR] [NAME...]   (default: build, every figure; NAME: compare or a
-#                                               sweep's name, e.g. integral_kfi_kv)
+#                                               sweep's name, e.g. integral_kfi_kv, or ladder)
 # JOBS sets the sweeps' --jobs (default 2). Needs BUILD_DIR/bin/forcelab (the Release build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,7 +21,7 @@ JOBS=${JOBS:-2}
 out=out/figures
 names=("$@")
 [ ${#names[@]} -gt 0 ] || names=(compare replay integral_kfi_kv impact_kfp_stiffness
-  proportional_kfp_torque_scale)
+  proportional_kfp_torque_scale ladder)
 mkdir -p "$out" docs
 
 for name in "${names[@]}"; do
@@ -33,6 +34,42 @@ for name in "${names[@]}"; do
     "$forcelab" compare "$out/integral" "$out/proportional" "$out/impact" --out "$out/compare"
     cp "$out/compare/compare.png" docs/compare_presses.png
     echo "figures: docs/compare_presses.png"
+  elif [ "$name" = ladder ]; then
+    # The paper's argument made measurable (tests/app/test_rate_ladder.cpp checks the same runs):
+    # the shipped 10 N press at rising control rates, physics at max(3 kHz, rate); one line per
+    # rung (peak, final force, contact losses, mode switches) and one compare.png per arm.
+    for arm in ddarm panda; do
+      scenario=assets/scenarios/default.yaml
+      [ "$arm" = panda ] && scenario=assets/scenarios/panda/integral.yaml
+      runs=()
+      for rate in 300 1000 3000 10000 20000; do
+        physics=$((rate > 3000 ? rate : 3000))
+        run="$out/ladder_${arm}/${rate}Hz"
+        rm -rf "$run"
+        "$forcelab" --headless --quiet --scenario "$scenario" --set rates.control=$rate \
+          --set rates.physics=$physics --out "$run"
+        runs+=("$run")
+      done
+      rm -rf "${out:?}/ladder_${arm}/compare"
+      "$forcelab" compare "${runs[@]}" --out "$out/ladder_${arm}/compare"
+      png=docs/rate_ladder.png
+      [ "$arm" = panda ] && png=docs/rate_ladder_panda.png
+      cp "$out/ladder_${arm}/compare/compare.png" "$png"
+      /usr/bin/python3 - "$out/ladder_${arm}" "${runs[@]}" <<'PY'
+import json, os, sys
+cmp = json.load(open(os.path.join(sys.argv[1], "compare", "compare.json")))
+print("| rate | peak | final | contact losses | mode switches |")
+print("|---|---|---|---|---|")
+for run in sys.argv[2:]:
+    m = cmp["runs"][run] if "runs" in cmp else cmp[run]
+    z = m["axes"]["z"] if "axes" in m else m["z"]
+    summ = json.load(open(os.path.join(run, "summary.json")))
+    final = z["steady_error"] + 10.0
+    print("| %s | %.1f N | %.2f N | %d | %d |" % (os.path.basename(run), z["peak_force"], final,
+          z["contact_losses"], summ["mode_switches"]))
+PY
+      echo "figures: $png"
+    done
   elif [ "$name" = replay ]; then
     # The same hands on the same table: the shipped session (integral control, recorded in the
     # desktop app) replayed headless with its own strategy and with two others.

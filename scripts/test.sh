@@ -50,11 +50,11 @@ CC=clang CXX=clang++ ./scripts/configure.sh build-asan -DCMAKE_BUILD_TYPE=RelWit
 cmake --build build-asan -j"$JOBS"
 # Every test again, except: the long physics suites (the paper's findings, Issue2Slice, the
 # Panda's findings and shipped scenarios, the free-axis law over 5 850 poses, the hybrid switch's
-# 10 s noise presses, 36 turns over the workspace), which under the sanitizers only repeat the
-# Release run's physics at several times the cost; and Newcomer, which configures scratch CMake
-# folders (it tests the scripts, not our code).
+# 10 s noise presses, 36 turns over the workspace, the rate ladder's presses at up to 20 kHz),
+# which under the sanitizers only repeat the Release run's physics at several times the cost; and
+# Newcomer, which configures scratch CMake folders (it tests the scripts, not our code).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Issue2Slice|Newcomer|PandaFindings|PandaScenarios|FreeAxis|HybridNoise|Teleop)\.'
+  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Issue2Slice|Newcomer|PandaFindings|PandaScenarios|FreeAxis|HybridNoise|Teleop|RateLadder)\.'
 
 step "ThreadSanitizer (threaded tests)"
 # Only the program and the test program of its threads (tests/threads/); GCC's -g1 is its line

@@ -181,6 +181,7 @@ constexpr std::string_view kAxisNames[6] = {"x", "y", "z", "rx", "ry", "rz"};
 struct Parser {
   Scenario& s;
   std::string asset_dir;
+  int velocity_window_line = 0, velocity_window_s_line = 0;
 
   void top(const Val& root) {
     if (!root.node.IsNull() && !root.node.IsMap())
@@ -231,6 +232,7 @@ struct Parser {
     if (input_val) input(*input_val);
     if (events_val) events(*events_val);
     // Cross-key checks, after every key is read.
+    rateScaled();
     if (s.duration * s.rates.control > kMaxCycles) {
       int line = 0;
       for (auto it = root.node.begin(); it != root.node.end(); ++it)
@@ -242,6 +244,26 @@ struct Parser {
                     s.duration, s.rates.control, s.duration * s.rates.control, kMaxCycles);
       throw Fail{"duration", line, buf};
     }
+  }
+
+  /// The settings given as times, in cycles of rates.control (A faster loop is never worse: a
+  /// window or a watchdog keeps its meaning in seconds). A file that gives the cycles keeps them.
+  void rateScaled() {
+    if (velocity_window_line != 0 && velocity_window_s_line != 0) {
+      throw Fail{"filters.velocity_window_s", velocity_window_s_line,
+                 "found both velocity_window (cycles, line " +
+                     std::to_string(velocity_window_line) +
+                     ") and velocity_window_s (seconds); allowed one of them"};
+    }
+    if (!s.filters.velocity_window_given) {
+      for (std::size_t j = 0; j < s.filters.velocity_window.size(); ++j)
+        s.filters.velocity_window[j] = cyclesOf(s.filters.velocity_window_s[j]);
+    }
+    if (!s.safety.overrun_limit_given) s.safety.overrun_limit = cyclesOf(kOverrunLimitS);
+  }
+  /// A time in whole control cycles, at least one.
+  [[nodiscard]] int cyclesOf(double seconds) const {
+    return static_cast<int>(std::max(1L, std::lround(seconds * s.rates.control)));
   }
 
   void rates(const Val& m) {
@@ -420,23 +442,39 @@ struct Parser {
   }
 
   void filters(const Val& m) {
-    forEach(m, {"velocity_window", "force_cutoff"}, [&](const std::string& k, const Val& v) {
-      if (k == "velocity_window") {
-        constexpr Range r = keys::range("filters.velocity_window");
-        const auto n = static_cast<std::size_t>(s.arm.joints());
-        const std::string allowed = "an integer or a list of " + std::to_string(n) +
-                                    " integers (one per joint of the arm), each " + r.str(true);
-        if (v.node.IsScalar()) {
-          s.filters.velocity_window.fill(static_cast<int>(integer(v, r)));
-        } else {
-          if (!v.node.IsSequence() || v.node.size() != n) v.fail(found(v.node), allowed);
-          for (std::size_t i = 0; i < n; ++i)
-            s.filters.velocity_window[i] = static_cast<int>(integer(v.at(i), r));
-        }
-      } else if (k == "force_cutoff") {
-        s.filters.force_cutoff = number(v, keys::range("filters.force_cutoff"));
-      }
-    });
+    forEach(
+        m, {"velocity_window", "velocity_window_s", "force_cutoff"},
+        [&](const std::string& k, const Val& v) {
+          const auto n = static_cast<std::size_t>(s.arm.joints());
+          if (k == "velocity_window") {
+            constexpr Range r = keys::range("filters.velocity_window");
+            const std::string allowed = "an integer or a list of " + std::to_string(n) +
+                                        " integers (one per joint of the arm), each " + r.str(true);
+            if (v.node.IsScalar()) {
+              s.filters.velocity_window.fill(static_cast<int>(integer(v, r)));
+            } else {
+              if (!v.node.IsSequence() || v.node.size() != n) v.fail(found(v.node), allowed);
+              for (std::size_t i = 0; i < n; ++i)
+                s.filters.velocity_window[i] = static_cast<int>(integer(v.at(i), r));
+            }
+            s.filters.velocity_window_given = true;
+            velocity_window_line = v.line();
+          } else if (k == "velocity_window_s") {
+            constexpr Range r = keys::range("filters.velocity_window_s");
+            const std::string allowed = "a number or a list of " + std::to_string(n) +
+                                        " numbers (one per joint of the arm), each " + r.str(true);
+            if (v.node.IsScalar()) {
+              s.filters.velocity_window_s.fill(number(v, r));
+            } else {
+              if (!v.node.IsSequence() || v.node.size() != n) v.fail(found(v.node), allowed);
+              for (std::size_t i = 0; i < n; ++i)
+                s.filters.velocity_window_s[i] = number(v.at(i), r);
+            }
+            velocity_window_s_line = v.line();
+          } else if (k == "force_cutoff") {
+            s.filters.force_cutoff = number(v, keys::range("filters.force_cutoff"));
+          }
+        });
   }
 
   void hybrid(const Val& m) {
@@ -504,6 +542,7 @@ struct Parser {
               } else if (k == "overrun_limit") {
                 s.safety.overrun_limit =
                     static_cast<int>(integer(v, keys::range("safety.overrun_limit")));
+                s.safety.overrun_limit_given = true;
               }
             });
   }
@@ -676,6 +715,7 @@ std::optional<YAML::Node> listOf(const Scenario& s, const std::string& key, std:
   if (key == "actuator.friction") return perJoint(s.actuator.friction, [](int) { return 0.0; });
   if (key == "actuator.viscous") return perJoint(s.actuator.viscous, [](int) { return 0.0; });
   if (key == "filters.velocity_window") return put(s.filters.velocity_window, n);
+  if (key == "filters.velocity_window_s") return put(s.filters.velocity_window_s, n);
   if (key == "surface.position") return put(s.surface.position, 3);
   if (key == "surface.size") return put(s.surface.size, 3);
   if (key == "hybrid.force_axes") {

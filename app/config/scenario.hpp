@@ -82,9 +82,20 @@ struct TeleopConfig {
   double max_speed = 0.2, max_turn = 0.5, max_force = 20, max_torque = 2;
 };
 
+/// eq. 27's default window as a time: the paper's 5 cycles at 300 Hz on the first three joints and
+/// 3 on the wrist, 16.7 and 10 ms at any control rate.
+inline constexpr double kVelocityWindowS = 5.0 / 300, kWristVelocityWindowS = 3.0 / 300;
+
 struct FilterConfig {
-  std::array<int, control::kMaxJoints> velocity_window = {5, 5, 5, 3, 3, 3, 3};  // n of eq. 27
-  double force_cutoff = 10;  // a of eq. 5/6, rad/s
+  /// n of eq. 27 per joint, cycles: as the file gives it (`velocity_window`), or from
+  /// velocity_window_s at rates.control (round(s x rate), at least 1) when it gives none.
+  std::array<int, control::kMaxJoints> velocity_window = {5, 5, 5, 3, 3, 3, 3};
+  /// s per joint, eq. 27's window as a time (`velocity_window_s`).
+  std::array<double, control::kMaxJoints> velocity_window_s = {
+      kVelocityWindowS,      kVelocityWindowS,      kVelocityWindowS,     kWristVelocityWindowS,
+      kWristVelocityWindowS, kWristVelocityWindowS, kWristVelocityWindowS};
+  bool velocity_window_given = false;  // the file gives n in cycles
+  double force_cutoff = 10;            // a of eq. 5/6, rad/s
 };
 
 /// A strategy and its gains, as written (values per axis, per joint or one; a single number follows
@@ -104,13 +115,20 @@ struct HybridConfig {
   int release_ticks = 3;  // 150 Hz ticks below from_force before a release (1: the paper's rule)
 };
 
+/// The overrun watchdog's default as a time: 10 consecutive overruns at 300 Hz, 33 ms of a loop
+/// that does not keep up, at any control rate.
+inline constexpr double kOverrunLimitS = 10.0 / 300;
+
 struct SafetyConfig {
   double max_force = 150;      // N, measured contact force norm that stops the run
   double max_speed = 2.0;      // m/s, tool speed that stops the run
   double max_turn = 10.0;      // rad/s, tool angular speed that stops the run (0: none)
   control::VecJ joint_speed;   // rad/s per joint (0: none); empty: the URDF's velocity limits
   double torque_rate = 20000;  // N m/s, per-joint torque rate limit
-  int overrun_limit = 10;      // consecutive real-time overruns that stop the run
+  /// Consecutive real-time overruns that stop the run: as the file gives it, or
+  /// kOverrunLimitS of them at rates.control (10 at 300 Hz) when it gives none.
+  int overrun_limit = 10;
+  bool overrun_limit_given = false;
 };
 
 /// The in-memory log of an open-ended desktop session: a ring of this size keeps the newest rows

@@ -113,8 +113,14 @@ inline constexpr std::array kScenarioKeys = {
     num("teleop.max_turn", "rad/s of tool turn rate at full deflection", closed(0, 50, "rad/s")),
     num("teleop.max_force", "N of force at full deflection", closed(0, 1e4, "N")),
     num("teleop.max_torque", "N m of torque at full deflection", closed(0, 1e3, "N m")),
-    whole("filters.velocity_window", "n of eq. 27 per joint", closed(1, 100, "cycles"),
-          "one number or one per joint"),
+    whole("filters.velocity_window",
+          "n of eq. 27 per joint (default: velocity_window_s in cycles of rates.control)",
+          closed(1, 2000, "cycles"), "one number or one per joint; not with velocity_window_s"),
+    num("filters.velocity_window_s",
+        "s, eq. 27's window per joint as a time, n = round(s x rates.control) (at least 1); "
+        "default 16.7 ms on joints 1-3 and 10 ms on the others (the paper's 5 and 3 cycles at "
+        "300 Hz)",
+        positive(0.1, "s"), "one number or one per joint; not with velocity_window"),
     num("filters.force_cutoff", "a of eq. 5/6 (the pole of Filter_Forc)", positive(1e5, "rad/s")),
     other("controller.type", "the strategy (`forcelab --list-controllers`)", "a registered name"),
     other("controller.gains", "the strategy's gains, {NAME: value}",
@@ -141,7 +147,9 @@ inline constexpr std::array kScenarioKeys = {
         "limits; 0: not watched)",
         closed(0, 1000, "rad/s"), "one number or one per joint"),
     num("safety.torque_rate", "N m/s, per-joint torque rate limit", positive(1e9, "N m/s")),
-    whole("safety.overrun_limit", "consecutive real-time overruns that stop the run",
+    whole("safety.overrun_limit",
+          "consecutive real-time overruns that stop the run (default: 33 ms of them, 10 at 300 Hz, "
+          "in cycles of rates.control)",
           closed(1, 1e6)),
     num("log.memory_mb", "MiB, the desktop session's log ring (it keeps the newest rows)",
         closed(1, 65536, "MiB")),

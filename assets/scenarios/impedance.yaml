@@ -15,7 +15,7 @@ actuator: {torque_scale: 1.0, torque_limit: [300, 300, 150, 40, 40, 40], frictio
 sensor: {noise: 0.1, drop: 4}
 surface: {stiffness: 1.0e4, damping: 20, friction: 0.3}
 teleop: {max_speed: 0.2, max_turn: 0.5, max_force: 20, max_torque: 2}
-filters: {velocity_window: [5, 5, 5, 3, 3, 3], force_cutoff: 10}
+filters: {force_cutoff: 10}  # eq. 27: the default windows, 16.7 ms (10 ms on the wrist) at any rate
 controller: {type: impedance}
 hybrid: {force_axes: [z], to_force: 2.0, from_force: 1.0, switching: bidirectional}
 input:

@@ -3,35 +3,44 @@
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "control/model/types.hpp"
 
 namespace forcelab::control {
 
 /// Joint velocity by n-cycle position differencing (paper eq. 27): v = (p(t) - p(t - nT)) / (nT),
-/// with n chosen per joint. The signal lags the true velocity by about n T / 2.
+/// with n chosen per joint. The signal lags the true velocity by about n T / 2. The history is a
+/// ring of the longest window's length, sized by configure() (which may allocate); update()
+/// allocates nothing.
 class VelocityAverager {
  public:
-  static constexpr int kMaxWindow = 100;
+  static constexpr int kMaxWindow = 2000;
   /// `n` per joint (its size is the joint count), clamped to [1, kMaxWindow]; `dt` the period.
   void configure(const std::array<int, kMaxJoints>& n, int joints, double dt) {
     nj_ = joints;
-    for (int j = 0; j < kMaxJoints; ++j)
+    int longest = 1;
+    for (int j = 0; j < kMaxJoints; ++j) {
       n_[j] = n[j] < 1 ? 1 : (n[j] > kMaxWindow ? kMaxWindow : n[j]);
+      if (j < joints) longest = n_[j] > longest ? n_[j] : longest;
+    }
+    len_ = longest + 1;
+    hist_.assign(static_cast<std::size_t>(len_) * static_cast<std::size_t>(kMaxJoints), 0.0);
     dt_ = dt;
     count_ = 0;
     head_ = 0;
   }
   /// Starts from rest at q (no spurious velocity on the first cycles).
   void reset(const VecJ& q) {
-    for (auto& h : hist_) h = q;
-    count_ = kMaxWindow + 1;
+    for (int k = 0; k < len_; ++k)
+      for (int j = 0; j < nj_; ++j) at(k, j) = q[j];
+    count_ = len_;
     head_ = 0;
   }
   VecJ update(const VecJ& q) {
-    head_ = (head_ + 1) % (kMaxWindow + 1);
-    hist_[head_] = q;
-    if (count_ <= kMaxWindow) ++count_;
+    head_ = head_ + 1 == len_ ? 0 : head_ + 1;
+    for (int j = 0; j < nj_; ++j) at(head_, j) = q[j];
+    if (count_ < len_) ++count_;
     VecJ v(nj_);
     for (int j = 0; j < nj_; ++j) {
       const int n = n_[j] < count_ ? n_[j] : count_ - 1;
@@ -39,17 +48,20 @@ class VelocityAverager {
         v[j] = 0;
         continue;
       }
-      const int back = (head_ + (kMaxWindow + 1) - n) % (kMaxWindow + 1);
-      v[j] = (q[j] - hist_[back][j]) / (n * dt_);
+      const int back = head_ >= n ? head_ - n : head_ + len_ - n;
+      v[j] = (q[j] - at(back, j)) / (n * dt_);
     }
     return v;
   }
   const std::array<int, kMaxJoints>& window() const { return n_; }
 
  private:
-  std::array<VecJ, kMaxWindow + 1> hist_{};
+  double& at(int k, int j) {
+    return hist_[static_cast<std::size_t>(k) * kMaxJoints + static_cast<std::size_t>(j)];
+  }
+  std::vector<double> hist_;  // len_ rows of kMaxJoints angles
   std::array<int, kMaxJoints> n_{5, 5, 5, 3, 3, 3, 3};
-  int nj_ = 0;
+  int nj_ = 0, len_ = 1;
   double dt_ = 1.0 / 300;
   int count_ = 0, head_ = 0;
 };

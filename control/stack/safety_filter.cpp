@@ -41,7 +41,7 @@ void SafetyFilter::trip(SafetyReason r, const VecJ& q) noexcept {
 
 SafetyReason SafetyFilter::check(const SafetyInput& in, const VecJ& tau) noexcept {
   if (!tau.allFinite()) return SafetyReason::kNonFinite;
-  if (!in.resolver_finite || resolver_stale_ > lim_.resolver_timeout_cycles)
+  if (!in.resolver_finite || resolver_stale_ * dt_ > lim_.resolver_timeout_s + 1e-9)
     return SafetyReason::kResolverWatchdog;
   if (sensor_age_ > lim_.sensor_timeout_periods / lim_.sensor_rate + 1e-9)
     return SafetyReason::kSensorWatchdog;

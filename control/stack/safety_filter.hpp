@@ -7,7 +7,7 @@
 //   a non-finite torque command;
 //   the resolver watchdog: a joint reading that is not finite, or no new resolver sample (the
 //     sequence counter the joint controllers report did not advance) for more than
-//     resolver_timeout_cycles control cycles;
+//     resolver_timeout_s (two cycles at 300 Hz, 6.7 ms at any control rate);
 //   the force sensor watchdog: no accepted strain-gauge set (a new sequence number, finite counts,
 //     not one the drop rule ignores) for more than sensor_timeout_periods periods of the sensor's
 //     nominal rate, on the controller's clock;
@@ -59,7 +59,8 @@ struct SafetyLimits {
   VecJ joint_speed;
   double sensor_rate = 416;           // Hz, the force sensor's nominal rate
   double sensor_timeout_periods = 5;  // sensor periods without an accepted set before a stop
-  int resolver_timeout_cycles = 2;    // control cycles without a new resolver sample
+  /// s without a new resolver sample before a stop: 2 cycles at 300 Hz, the same time at any rate.
+  double resolver_timeout_s = 2.0 / 300;
   /// The hold at a stop is a joint PD sized on each joint's effective inertia I_j = 1/(D^-1)_jj
   /// where the run starts (control::effectiveJointInertia): kp = w^2 I_j, kd = 2 w I_j,
   /// critically damped at w = hold_omega, so it is as stiff on a heavy shoulder as on a light

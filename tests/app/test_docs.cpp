@@ -122,7 +122,7 @@ TEST(Docs, ReadmeSaysWhatTestShRunsWhere) {
   const std::string ci = section(readme(), "Tests and CI");
   ASSERT_FALSE(ci.empty());
   const auto excluded = suitesOf(script, "-E");
-  EXPECT_EQ(excluded.size(), 8u);
+  EXPECT_EQ(excluded.size(), 9u);
   const auto asan = ci.find("AddressSanitizer");
   const auto tsan = ci.find("ThreadSanitizer");
   ASSERT_NE(asan, std::string::npos);

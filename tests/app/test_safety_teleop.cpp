@@ -73,7 +73,7 @@ TEST(Watchdog, SensorFaultMidPressStopsWithItsOwnReason) {
 }
 
 // Frozen resolvers (their sequence number stops): the third 300 Hz cycle without a new sample
-// stops the arm (resolver_timeout_cycles = 2), named as such.
+// stops the arm (resolver_timeout_s: two cycles at 300 Hz), named as such.
 TEST(Watchdog, FrozenResolversStopTheArm) {
   const auto r = run("duration: 3.0\ncontroller: {type: integral}\n" + std::string(kPress) +
                      "events:\n  - {t: 2.0, resolver_fault: true}\n");

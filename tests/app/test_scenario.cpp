@@ -239,9 +239,11 @@ TEST(Scenario, OutOfRange) {
   expectError("actuator: {torque_scale: 2.01}\n", "actuator.torque_scale", 1, "(0, 2]");
   expectError("actuator: {friction: [0, 0, -1, 0, 0, 0]}\n", "actuator.friction[2]", 1, "found -1");
   expectError("filters: {velocity_window: [5, 5, 0, 3, 3, 3]}\n", "filters.velocity_window[2]", 1,
-              "[1, 100]");
-  expectError("filters: {velocity_window: [5, 5, 5, 3, 3, 101]}\n", "filters.velocity_window[5]", 1,
-              "[1, 100]");
+              "[1, 2000]");
+  expectError("filters: {velocity_window: [5, 5, 5, 3, 3, 2001]}\n", "filters.velocity_window[5]",
+              1, "[1, 2000]");
+  expectError("filters: {velocity_window_s: [0.01, 0.01, 0.01, 0.01, 0.01, 0]}\n",
+              "filters.velocity_window_s[5]", 1, "(0, 0.1] s");
   expectError("hybrid:\n  to_force: 1.0\n  from_force: 1.0\n", "hybrid.to_force", 2,
               "to_force > from_force");
   expectError("hybrid: {from_force: -1, to_force: 2}\n", "hybrid.from_force", 1, "found -1");

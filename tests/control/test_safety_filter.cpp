@@ -217,7 +217,7 @@ TEST_F(SafetyTest, ResolverWatchdogTripsOnAFrozenOrNonFiniteReading) {
   VecJ tau = g;
   SafetyInput in = calm();
   f.apply(in, g, tau);
-  // Two stale cycles pass (resolver_timeout_cycles = 2), the third stops the arm.
+  // Two stale cycles pass (resolver_timeout_s: two cycles at 300 Hz), the third stops the arm.
   for (int k = 1; k <= 2; ++k) {
     in.sensor_sets += 1;
     EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kNone) << k;
