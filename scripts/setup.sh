@@ -8,7 +8,7 @@ PACKAGES=(
   libeigen3-dev libbullet-dev libbullet-extras-dev
   libsdl2-dev libimgui-dev libosmesa6-dev libstb-dev
   liburdfdom-dev libyaml-cpp-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
+  libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libmujoco-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0
   munge slurmctld slurmd slurm-client
 )

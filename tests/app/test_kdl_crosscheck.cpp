@@ -9,12 +9,10 @@
 // joints, rotated sensor and tool frames): the DD Arm II's axis-aligned inertias alone would let a
 // transposed inertia rotation pass.
 #include <gtest/gtest.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include <fstream>
 #include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
-#include <kdl/tree.hpp>
 #include <kdl/treefksolverpos_recursive.hpp>
 #include <kdl/treeidsolver_recursive_newton_euler.hpp>
 #include <kdl/treejnttojacsolver.hpp>
@@ -23,6 +21,7 @@
 #include <sstream>
 
 #include "common/arms.hpp"
+#include "common/kdl_tree.hpp"
 #include "control/model/arm_model.hpp"
 
 namespace forcelab {
@@ -31,55 +30,8 @@ namespace {
 using control::Iso3;
 using control::Vec3;
 using control::VecJ;
-
-KDL::Vector kdl(const urdf::Vector3& v) { return KDL::Vector(v.x, v.y, v.z); }
-KDL::Frame kdl(const urdf::Pose& p) {
-  return KDL::Frame(
-      KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
-      kdl(p.position));
-}
-
-/// A link's <inertial> as KDL wants it: about the link frame's origin, in the link frame. The
-/// inertia about the centre of mass is given in the inertial frame: made a RigidBodyInertia there
-/// and moved by KDL's own Frame * RigidBodyInertia.
-KDL::RigidBodyInertia inertiaOf(const urdf::Link& l) {
-  if (!l.inertial) return KDL::RigidBodyInertia::Zero();
-  const auto& i = *l.inertial;
-  const KDL::RotationalInertia Ic(i.ixx, i.iyy, i.izz, i.ixy, i.ixz, i.iyz);
-  return kdl(i.origin) * KDL::RigidBodyInertia(i.mass, KDL::Vector::Zero(), Ic);
-}
-
-void addChildren(const urdf::Link& l, KDL::Tree& tree) {
-  for (const auto& c : l.child_links) {
-    const auto& j = *c->parent_joint;
-    const KDL::Frame F = kdl(j.parent_to_joint_origin_transform);
-    KDL::Joint kj(j.name, KDL::Joint::Fixed);
-    if (j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS)
-      kj = KDL::Joint(j.name, F.p, F.M * kdl(j.axis), KDL::Joint::RotAxis);
-    else if (j.type == urdf::Joint::PRISMATIC)
-      kj = KDL::Joint(j.name, F.p, F.M * kdl(j.axis), KDL::Joint::TransAxis);
-    ASSERT_TRUE(tree.addSegment(KDL::Segment(c->name, kj, F, inertiaOf(*c)), l.name)) << c->name;
-    addChildren(*c, tree);
-  }
-}
-
-struct Kdl {
-  KDL::Tree tree;
-  std::map<std::string, int> qnr;  // segment (child link) name -> KDL joint index
-};
-
-Kdl kdlTree(const std::string& xml) {
-  Kdl k;
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
-  EXPECT_TRUE(model);
-  if (!model) return k;
-  k.tree = KDL::Tree(model->getRoot()->name);
-  addChildren(*model->getRoot(), k.tree);
-  for (const auto& [name, el] : k.tree.getSegments())
-    if (GetTreeElementSegment(el).getJoint().getType() != KDL::Joint::Fixed)
-      k.qnr[name] = static_cast<int>(GetTreeElementQNr(el));
-  return k;
-}
+using testing::Kdl;
+using testing::kdlTree;
 
 std::string readFile(const std::string& path) {
   std::ifstream f(path);
@@ -108,6 +60,7 @@ TEST_P(CrossCheck, KinematicsJacobianAndDynamicsAgreeWithKdl) {
   const control::ArmModel m = control::buildModel(desc);
   control::ArmData d = control::makeData(m);
   Kdl k = kdlTree(xml);
+  ASSERT_TRUE(k.ok) << "KDL refused " << name;
   const int nq = static_cast<int>(k.tree.getNrOfJoints());
   ASSERT_GE(nq, m.nj);
   std::vector<int> col(static_cast<std::size_t>(m.nj));

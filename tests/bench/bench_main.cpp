@@ -97,6 +97,27 @@ int main(int argc, char** argv) {
   // stays machine-readable).
   std::FILE* out = format == "console" ? stdout : stderr;
 
+  // forcelab against its peers (bench_peers.cpp): its time over each peer's, one line per routine
+  // and arm whose three benchmarks ran.
+  bool header = false;
+  for (const char* arm : {"dd", "panda"}) {
+    for (const char* routine : {"fkjij", "rnea", "gravity", "mass"}) {
+      const std::string base = std::string("BM_peer_") + routine + "_" + arm + "_";
+      const auto f = rep.cpu_us.find(base + "forcelab"), k = rep.cpu_us.find(base + "kdl"),
+                 m = rep.cpu_us.find(base + "mujoco");
+      if (f == rep.cpu_us.end() || k == rep.cpu_us.end() || m == rep.cpu_us.end()) continue;
+      if (!header) {
+        std::fprintf(out, "\nforcelab against its peers, same arm and inputs (CPU time, ns)\n");
+        std::fprintf(out, "%-8s %-6s %10s %10s %10s %10s %10s\n", "routine", "arm", "forcelab",
+                     "KDL", "MuJoCo", "x KDL", "x MuJoCo");
+        header = true;
+      }
+      std::fprintf(out, "%-8s %-6s %10.0f %10.0f %10.0f %10.2f %10.2f\n", routine, arm,
+                   f->second * 1e3, k->second * 1e3, m->second * 1e3, f->second / k->second,
+                   f->second / m->second);
+    }
+  }
+
   bool any = false;
   for (const auto& row : kFig3) any = any || rep.cpu_us.count(row.bench);
   if (!any) return 0;
