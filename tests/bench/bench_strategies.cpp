@@ -112,24 +112,39 @@ void BM_headless_realtime_factor(benchmark::State& state) {
 }
 BENCHMARK(BM_headless_realtime_factor)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-/// The real-time loop at `rate` Hz for a few seconds, with a UI thread busy copying frames and
-/// draining telemetry. Reports the period jitter percentiles and the overrun fraction.
+/// The real-time loop at `rate` Hz (control and physics, or physics at 3 kHz below that) for
+/// `seconds`, the 10 N press of the default scenario: with a UI thread busy copying frames and
+/// draining telemetry (arg 2 = 1), or alone as `--headless --realtime` runs it (0; the telemetry
+/// still drained, lightly). Reports the period jitter percentiles, the overrun fraction, the
+/// whole cycle's time and the share of it the simulator's steps (Bullet) take.
 void BM_realtime_loop(benchmark::State& state) {
   const double rate = static_cast<double>(state.range(0));
-  const double seconds = 3.0;
+  const double seconds = static_cast<double>(state.range(1));
+  const bool busy_ui = state.range(2) != 0;
   for (auto _ : state) {
     auto sim = makeSim(pressScenario("integral", rate, rate < 3000 ? 3000 : rate, seconds));
     app::LiveSession session(std::move(sim));
     std::string err;
     std::atomic<bool> done{false};
+    double physics_sum = 0, cycle_sum = 0;
+    long samples = 0;
     std::thread ui([&] {
       app::LiveFrame f;
       app::TelemetryPoint p;
       volatile double sink = 0;
       while (!done.load()) {
         session.latest(f);
-        while (session.popTelemetry(p)) sink = sink + p.sig.mez_forc[2];
-        for (int i = 0; i < 20000; ++i) sink = sink + 1e-9 * i;  // the UI's own work
+        while (session.popTelemetry(p)) {
+          sink = sink + p.sig.mez_forc[2];
+          physics_sum += p.physics_us;
+          cycle_sum += p.routine_us[static_cast<int>(control::Routine::kCycle)] + p.physics_us;
+          ++samples;
+        }
+        if (busy_ui) {
+          for (int i = 0; i < 20000; ++i) sink = sink + 1e-9 * i;  // the UI's own work
+        } else {
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
       }
     });
     if (!session.start(true, err, true)) {
@@ -148,16 +163,21 @@ void BM_realtime_loop(benchmark::State& state) {
     state.counters["jitter_p99_us"] = ts.jitter_us.percentile(0.99);
     state.counters["jitter_p999_us"] = ts.jitter_us.percentile(0.999);
     state.counters["jitter_max_us"] = ts.jitter_us.max();
+    state.counters["cycle_mean_us"] = ts.cycle_us.mean();
     state.counters["cycle_p99_us"] = ts.cycle_us.percentile(0.99);
     state.counters["overrun_pct"] =
         100.0 * static_cast<double>(ts.overruns.load()) /
         static_cast<double>(std::max<std::uint64_t>(1, ts.cycles.load()));
+    state.counters["bullet_share_pct"] = cycle_sum > 0 ? 100.0 * physics_sum / cycle_sum : 0;
     state.counters["fifo"] = session.rtStatus().fifo ? 1 : 0;
   }
 }
+// 1 and 10 kHz for 3 s with a busy UI thread; 20 kHz for 10 s as `--headless --realtime` (the
+// issue's bar: under 0.1 % overruns on an idle two-core machine).
 BENCHMARK(BM_realtime_loop)
-    ->Arg(1000)
-    ->Arg(10000)
+    ->Args({1000, 3, 1})
+    ->Args({10000, 3, 1})
+    ->Args({20000, 10, 0})
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
