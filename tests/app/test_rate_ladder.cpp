@@ -11,11 +11,12 @@
 // 15.6 N at 10 kHz; 69.7 N and 9 losses at 20 kHz.
 //
 // What each rung must show, and the tolerances:
-// - the peak (largest TrueForc z: the impact) falls or holds as the rate rises, within 0.5 N of
-//   the slower rung. The peak is one sample of a stiff contact: the sensor's 416 Hz clock, the
-//   0.1 N noise and where the touch-down falls between two physics steps move it by a few tenths
-//   of a newton from run to run of nearby settings (the seeds of the Findings suite), while the
-//   defect this test guards against raised it by 6 to 33 N.
+// - the peak (largest TrueForc z: the impact) holds: at no faster rate more than 8% above the
+//   paper's 300 Hz rung. The peak is one sample of the touch-down, mostly passive (v sqrt(k m)
+//   with the approach speed at the instant of contact); measured, the faster rungs spread within
+//   -2% / +1% of it on the DD Arm II and -0% / +5% on the Panda (24.2 to 25.3 N, whose physics
+//   steps also change, at max(3 kHz, rate)). The defect this test guards against raised it by 11%
+//   (10 kHz) to 93% (20 kHz).
 // - no contact loss from 1 kHz up (at 300 Hz the paper's rate may bounce once; it does not
 //   today);
 // - the final force (mean TrueForc z over the last 0.5 s, the metrics' final window) within 0.3 N
@@ -89,8 +90,8 @@ void checkLadder(const char* name, const std::string& scenario) {
       EXPECT_EQ(r.losses, 0) << name << " at " << r.rate << " Hz";
     }
     if (k > 0) {
-      EXPECT_LE(r.peak, rungs[k - 1].peak + 0.5)
-          << name << ": the peak rose from " << rungs[k - 1].rate << " to " << r.rate << " Hz";
+      EXPECT_LE(r.peak, 1.08 * rungs[0].peak) << name << ": the peak at " << r.rate
+                                              << " Hz against " << rungs[0].peak << " N at 300 Hz";
     }
   }
 }
