@@ -185,8 +185,11 @@ struct Arm {
       for (int c = 0; c < m.nj; ++c)
         dj = std::max({dj, std::abs(jp[static_cast<std::size_t>(r * m.nj + c)] - d.J(r, c)),
                        std::abs(jr[static_cast<std::size_t>(r * m.nj + c)] - d.J(r + 3, c))});
-    // Exact computations of the same numbers (tests/app/test_kdl_crosscheck.cpp's tolerances).
-    if (dk > 1e-9 || dm > 1e-9 || dj > 1e-9) {
+    // Exact computations of the same numbers: KDL to rounding (the cross-check test's 1e-10);
+    // MuJoCo keeps each body's inertia as principal moments and a frame it finds by its own
+    // eigendecomposition of the full tensor, which moves the mass matrix by up to 3e-8 kg m^2
+    // (the Panda's products of inertia), against entries of 1e-3 to 1 kg m^2.
+    if (dk > 1e-9 || dm > 1e-6 || dj > 1e-9) {
       char b[200];
       std::snprintf(b, sizeof b,
                     "the peers' arm differs: |M - M_kdl| %.1e, |M - M_mujoco| %.1e, "
