@@ -230,23 +230,30 @@ Arm& arm(bool seven) {
   return seven ? panda : dd;
 }
 
+/// Runs the benchmark's iterations on the ring of inputs, the next one each time.
+template <class F>
+void eachInput(benchmark::State& st, F&& f) {
+  int k = 0;
+  for (auto _ : st) {
+    f(k);
+    k = (k + 1) & (kRing - 1);
+  }
+}
+
 const Mat3 kRTask = Eigen::AngleAxisd(3.141592653589793, Vec3::UnitX()).toRotationMatrix();
 
 void fkjijForcelab(benchmark::State& st, Arm& a) {
   ArmData d = makeData(a.m);
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     fkjij(a.m, d, a.q[k], kRTask);
     const VecJ qd = solveTaskTwist(d, a.v);
     benchmark::DoNotOptimize(qd.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 void fkjijKdl(benchmark::State& st, Arm& a) {
   KDL::Frame F;
   KDL::Jacobian J(static_cast<unsigned>(a.m.nj));
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     a.kfk->JntToCart(a.kq[k], F);
     a.kjac->JntToJac(a.kq[k], J);
     Jac Jt(6, a.m.nj);
@@ -256,8 +263,7 @@ void fkjijKdl(benchmark::State& st, Arm& a) {
     const VecJ qd = Jt.transpose() * llt.solve(a.v);
     benchmark::DoNotOptimize(F.p.data);
     benchmark::DoNotOptimize(qd.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 void fkjijMujoco(benchmark::State& st, Arm& a) {
   const int n = a.m.nj;
@@ -265,8 +271,7 @@ void fkjijMujoco(benchmark::State& st, Arm& a) {
   std::array<mjtNum, 36> A{};
   std::array<mjtNum, 6> v{}, y{};
   std::array<mjtNum, kMaxJoints> qd{};
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     a.mjLoad(k);
     mj_kinematics(a.mm, a.md);
     mj_comPos(a.mm, a.md);
@@ -285,65 +290,53 @@ void fkjijMujoco(benchmark::State& st, Arm& a) {
     mju_cholSolve(y.data(), A.data(), v.data(), 6);
     mju_mulMatTVec(qd.data(), Jt.data(), y.data(), 6, n);
     benchmark::DoNotOptimize(qd.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 
 void rneaForcelab(benchmark::State& st, Arm& a) {
   ArmData d = makeData(a.m);
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     rnea(a.m, d, a.q[k], a.qd[k], a.qdd[k], true);
     benchmark::DoNotOptimize(d.tau.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 void rneaKdl(benchmark::State& st, Arm& a) {
   KDL::JntArray tau(static_cast<unsigned>(a.m.nj));
   const KDL::Wrenches f(a.chain.getNrOfSegments(), KDL::Wrench::Zero());
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     a.kid->CartToJnt(a.kq[k], a.kqd[k], a.kqdd[k], f, tau);
     benchmark::DoNotOptimize(tau.data.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 void rneaMujoco(benchmark::State& st, Arm& a) {
   std::array<mjtNum, kMaxJoints> tau{};
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     a.mjLoad(k);
     mj_kinematics(a.mm, a.md);
     mj_comPos(a.mm, a.md);
     mj_comVel(a.mm, a.md);
     mj_rne(a.mm, a.md, 1, tau.data());
     benchmark::DoNotOptimize(tau.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 
 void gravityForcelab(benchmark::State& st, Arm& a) {
   ArmData d = makeData(a.m);
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     gravity(a.m, d, a.q[k]);
     benchmark::DoNotOptimize(d.g.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 void gravityKdl(benchmark::State& st, Arm& a) {
   KDL::JntArray g(static_cast<unsigned>(a.m.nj));
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     a.kdyn->JntToGravity(a.kq[k], g);
     benchmark::DoNotOptimize(g.data.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 void gravityMujoco(benchmark::State& st, Arm& a) {
   std::array<mjtNum, kMaxJoints> g{};
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     a.mjLoad(k);
     for (int i = 0; i < a.m.nj; ++i) a.md->qvel[i] = 0;
     mj_kinematics(a.mm, a.md);
@@ -351,40 +344,33 @@ void gravityMujoco(benchmark::State& st, Arm& a) {
     mj_comVel(a.mm, a.md);
     mj_rne(a.mm, a.md, 0, g.data());
     benchmark::DoNotOptimize(g.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 
 void massForcelab(benchmark::State& st, Arm& a) {
   ArmData d = makeData(a.m);
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     massMatrix(a.m, d, a.q[k]);
     benchmark::DoNotOptimize(d.M.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 void massKdl(benchmark::State& st, Arm& a) {
   KDL::JntSpaceInertiaMatrix M(static_cast<unsigned>(a.m.nj));
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     a.kdyn->JntToMass(a.kq[k], M);
     benchmark::DoNotOptimize(M.data.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 void massMujoco(benchmark::State& st, Arm& a) {
   std::array<mjtNum, kMaxJoints * kMaxJoints> M{};
-  int k = 0;
-  for (auto _ : st) {
+  eachInput(st, [&](int k) {
     a.mjLoad(k);
     mj_kinematics(a.mm, a.md);
     mj_comPos(a.mm, a.md);
     mj_crb(a.mm, a.md);
     mj_fullM(a.mm, M.data(), a.md->qM);
     benchmark::DoNotOptimize(M.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
 
 using Fn = void (*)(benchmark::State&, Arm&);
