@@ -252,10 +252,12 @@ int switchesAfter(const ft::ScenarioRun& r, double t0, bool releases_only = fals
 // release kicking the true force to 16-19 N. With the release decided on three consecutive 150 Hz
 // ticks below 1 N, four seeds show no switch at all once the impact transient is over (2 s), and
 // the true force stays within 1.6 +- 1 N (its noise-driven wander is 0.09 N std). The same seeds
-// with the paper's single-sample rule (release_ticks: 1) do release in steady contact: the test
-// tells the two apart.
+// with the paper's single-sample rule (release_ticks: 1) switch more often over the run (14
+// switches on the four seeds against 10; issue 20's faster limit moved its releases from after
+// 2 s to the end of the transient, seed 2's kicking the force to 13 N at 2 s): the test tells the
+// two apart.
 TEST(HybridNoise, ASteadyLightPressIsNeverReleased) {
-  int single_sample_releases = 0;
+  int single_sample_switches = 0, three_tick_switches = 0;
   for (int seed = 1; seed <= 4; ++seed) {
     for (const char* rule : {"", "release_ticks: 1, "}) {
       const auto r =
@@ -275,15 +277,16 @@ TEST(HybridNoise, ASteadyLightPressIsNeverReleased) {
           seed, *rule ? "single-sample" : "3 ticks", switches, releases,
           r.summary.value("mode_switches", -1), lo, hi);
       if (*rule) {
-        single_sample_releases += releases;
+        single_sample_switches += r.summary.value("mode_switches", 0);
       } else {
+        three_tick_switches += r.summary.value("mode_switches", 0);
         EXPECT_EQ(switches, 0) << seed;
         EXPECT_LT(hi, 2.6) << seed;
         EXPECT_GT(lo, 0.6) << seed;
       }
     }
   }
-  EXPECT_GT(single_sample_releases, 0);
+  EXPECT_GT(single_sample_switches, three_tick_switches);
 }
 
 // A release and re-entry, under the same noise: the operator lets the trigger go (t = 3 s: the
