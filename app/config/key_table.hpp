@@ -10,7 +10,8 @@
 // accessor to the member, whose type gives the key's shape), the interval of numbers it accepts
 // with its unit, what else it accepts, and optionally:
 // - `phase`: when it is read (0 before the arm loads, 1 most keys, 2 after everything it may
-//   depend on); within a phase, in the order of the file;
+//   depend on, 3 after the checks across the others: the expectations); within a phase, in the
+//   order of the file;
 // - `check`: a check of the value against what was read before (`events[i].t` <= duration);
 // - `after`: what later rows need from it, on reading and on writing alike (the strategy running
 //   from an event on, for the gains of the events after it);
@@ -136,11 +137,13 @@ struct Joints {
   bool fills = false;
   double (*fallback)(const Ctx&, int joint) = nullptr;
 };
-/// One whole number per joint (the first joints() of the array); `fills` as above.
+/// One whole number per joint (the first joints() of the array); `fills` as above; `present`:
+/// whether it is written (nullptr: always).
 template <class R>
 struct JointInts {
   std::array<int, control::kMaxJoints>& (*at)(R&);
   bool fills = false;
+  bool (*present)(const R&) = nullptr;
 };
 /// A set of task axes, written as their names.
 template <class R>
@@ -184,7 +187,7 @@ using Binding = std::variant<Number<R>, Whole<R>, Whole64<R>, Flag<R>, MaybeFlag
                              StrategyName<R>, Choice<R>, Vec3<R>, Vec6<R>, Pair<R>, Joints<R>,
                              JointInts<R>, AxisSet<R>, Gains<R>, Nested<R>>;
 
-inline constexpr int kPhases = 3;
+inline constexpr int kPhases = 4;
 
 template <class R>
 struct Row {
@@ -193,7 +196,7 @@ struct Row {
   Binding<R> bind;
   cfg::Range range{};       // numbers: the interval accepted (unit inside)
   std::string_view also{};  // what else is accepted or required
-  int phase = 1;            // 0: before the arm loads; 1: most; 2: after the rest
+  int phase = 1;            // 0: before the arm loads; 1: most; 2: after the rest; 3: last
   void (*check)(const cfg::Val&, R&, Ctx&) = nullptr;  // after the value is stored
   void (*after)(const R&, Ctx&) = nullptr;             // after it is read or written
   bool action = false;                                 // an entry's action

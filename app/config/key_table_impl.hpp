@@ -157,6 +157,8 @@ bool present(const Row<R>& row, const R& r, const Ctx& c) {
           return b.present == nullptr || b.present(r);
         } else if constexpr (std::is_same_v<B, Joints<R>>) {
           return b.at(w).size() == c.joints() && c.joints() > 0;
+        } else if constexpr (std::is_same_v<B, JointInts<R>>) {
+          return b.present == nullptr || b.present(r);
         } else if constexpr (std::is_same_v<B, Gains<R>>) {
           return !b.at(w).empty();
         } else if constexpr (std::is_same_v<B, Nested<R>>) {

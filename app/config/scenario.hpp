@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "app/config/expectations.hpp"
 #include "app/config/overrides.hpp"
 #include "app/config/urdf_loader.hpp"
 #include "app/config/validate.hpp"
@@ -78,6 +79,10 @@ struct SensorConfig {
 /// The strategy a scenario runs when it names none.
 inline constexpr std::string_view kDefaultStrategy = "integral";
 
+/// eq. 27's default window as a time: the paper's 5 cycles at 300 Hz on the first three joints and
+/// 3 on the wrist, 16.7 and 10 ms at any control rate (filters.velocity_window_s).
+inline constexpr double kVelocityWindowS = 5.0 / 300, kWristVelocityWindowS = 3.0 / 300;
+
 /// A strategy and its gains, as written (values per axis, per joint or one; a single number follows
 /// control::scalarFill: it fills every value, except for task gains whose rotational axes have
 /// their own unit, where it sets x, y, z and the rotational axes keep their defaults).
@@ -90,9 +95,15 @@ struct ControllerConfig {
 
 /// The safety filter's limits, and the real-time watchdog's (control::SafetyLimits::torque_limit
 /// and sensor_rate are not keys: they come from actuator.torque_limit and rates.sensor).
+/// The overrun watchdog's default as a time: 10 consecutive overruns at 300 Hz, 33 ms of a loop
+/// that does not keep up, at any control rate.
+inline constexpr double kOverrunLimitS = 10.0 / 300;
+
 struct SafetyConfig {
   control::SafetyLimits limits;
-  int overrun_limit = 10;  // consecutive real-time overruns that stop the run
+  /// Consecutive real-time overruns that stop the run: as the file gives it, or kOverrunLimitS of
+  /// them at rates.control (10 at 300 Hz) when it gives none.
+  int overrun_limit = 10;
 };
 
 /// The in-memory log of an open-ended desktop session: a ring of this size keeps the newest rows
@@ -132,13 +143,19 @@ struct Scenario {
   SensorConfig sensor;
   physics::SurfaceSpec surface;
   control::TeleopScale teleop;
+  /// filters.velocity_window holds cycles: as the file gives them, else velocity_window_s at
+  /// rates.control (round(s x rate), at least 1).
   control::FilterSettings filters;
+  /// s per joint, eq. 27's window as a time (filters.velocity_window_s); empty: not given
+  /// (kVelocityWindowS on joints 1-3, kWristVelocityWindowS on the others).
+  control::VecJ velocity_window_s;
   ControllerConfig controller;
   control::HybridSettings hybrid;
   SafetyConfig safety;
   LogConfig log;
   std::vector<InputEntry> input;
   std::vector<Event> events;
+  std::vector<Expectation> expect;  // the checks its run must pass (app/config/expectations.hpp)
 };
 
 /// A problem in the scenario (see app/config/validate.hpp).

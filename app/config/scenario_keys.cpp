@@ -4,11 +4,14 @@
 // README's table follow from the row.
 #include "app/config/scenario_keys.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "app/config/key_table.hpp"
 #include "app/config/urdf_loader.hpp"
+#include "app/config/yaml_load.hpp"
+#include "control/sensing/filters.hpp"
 
 namespace forcelab::app {
 
@@ -171,6 +174,77 @@ inline constexpr std::array kEventRows = {
 
 using S = Scenario;
 
+/// eq. 27's default window as a time, per joint.
+double windowS(const Ctx&, int joint) {
+  return joint < 3 ? kVelocityWindowS : kWristVelocityWindowS;
+}
+
+// ---- expect: one row, its entries read by their own parser ----------------------------------
+
+/// The nodes of `n` as the reader counts them (every scalar, map key and collection).
+std::size_t yamlNodes(const YAML::Node& n) {
+  std::size_t k = 1;
+  if (n.IsMap()) {
+    for (auto it = n.begin(); it != n.end(); ++it) k += 1 + yamlNodes(it->second);
+  } else if (n.IsSequence()) {
+    for (const YAML::Node& x : n) k += yamlNodes(x);
+  }
+  return k;
+}
+
+void readExpect(const cfg::Val& v, S& s, Ctx&, const Nested<S>&) {
+  s.expect = parseExpectations(v, s);
+}
+void emitExpect(Out& out, const S& s, Ctx&) {
+  out.e << YAML::BeginSeq;
+  ++out.nodes;
+  for (const Expectation& e : s.expect) {
+    // The entry as it was written (its flow source, made by the parser): read back, the same.
+    ConfigError err;
+    YamlLimits lim;
+    lim.marks = false;
+    const std::optional<YAML::Node> n = loadYamlText(e.source, "expect", lim, err);
+    if (!n) throw cfg::Fail{"expect", e.line, err.message};
+    out.e << YAML::Flow << *n;
+    out.nodes += yamlNodes(*n);
+  }
+  out.e << YAML::EndSeq;
+}
+bool expectPresent(const S& s) { return !s.expect.empty(); }
+void equalExpect(const S& a, const S& b, Ctx&, const std::string& key, Diff& d) {
+  if (a.expect.size() != b.expect.size()) {
+    d = Diff{key, std::to_string(a.expect.size()) + " entries",
+             std::to_string(b.expect.size()) + " entries"};
+    return;
+  }
+  for (std::size_t i = 0; i < a.expect.size(); ++i)
+    if (a.expect[i].source != b.expect[i].source) {
+      d = Diff{key + "[" + std::to_string(i) + "]", a.expect[i].source, b.expect[i].source};
+      return;
+    }
+}
+void expectKeys(std::vector<KeyInfo>& out, const std::string& prefix) {
+  for (const ExpectKey& e : kExpectKeys) {
+    KeyInfo k;
+    k.key = prefix + std::string(e.name);
+    k.meaning = std::string(e.meaning);
+    k.range = e.range;
+    k.numeric = e.numeric;
+    k.integer = e.integer;
+    if (k.numeric) k.accepted = e.range.interval(k.integer);
+    if (!e.also.empty()) k.accepted += (k.accepted.empty() ? "" : "; ") + std::string(e.also);
+    out.push_back(std::move(k));
+  }
+}
+std::optional<YAML::Node> expectListOf(const S&, Ctx&, std::string_view, std::string& why) {
+  why = "an expect entry holds no list a --set index fills";
+  return std::nullopt;
+}
+void expectReplay(const S&, Ctx&) {}
+constexpr Nested<S> kExpectBinding{
+    true,           false,        {},          false,         &readExpect,  &emitExpect,
+    &expectPresent, &equalExpect, &expectKeys, &expectListOf, &expectReplay};
+
 // The rates' lower limits are physical, not a matter of the default gains (which need about
 // 200 Hz of control):
 // - control and sensor >= 10 Hz: the safety filter acts once a cycle, on the newest force; at
@@ -262,8 +336,17 @@ inline constexpr std::array kScenarioRows = {
            closed(0, 1e4, "N")),
     num<S>("teleop.max_torque", AT(S, teleop.max_torque), "N m of torque at full deflection",
            closed(0, 1e3, "N m")),
-    row<S>("filters.velocity_window", JointInts<S>{AT(S, filters.velocity_window), true},
-           "n of eq. 27 per joint", {}, closed(1, 100, "cycles")),
+    row<S>("filters.velocity_window_s", Joints<S>{AT(S, velocity_window_s), true, windowS},
+           "s, eq. 27's window per joint as a time, n = round(s x rates.control) (at least 1); "
+           "default 16.7 ms on joints 1-3 and 10 ms on the others (the paper's 5 and 3 cycles at "
+           "300 Hz)",
+           "not with velocity_window", positive(0.1, "s")),
+    row<S>("filters.velocity_window",
+           JointInts<S>{AT(S, filters.velocity_window), true,
+                        [](const S& s) { return s.velocity_window_s.size() == 0; }},
+           "n of eq. 27 per joint (default: velocity_window_s in cycles of rates.control)",
+           "not with velocity_window_s",
+           closed(1, control::VelocityAverager::kMaxWindow, "cycles")),
     num<S>("filters.force_cutoff", AT(S, filters.force_cutoff),
            "a of eq. 5/6 (the pole of Filter_Forc)", positive(1e5, "rad/s")),
     row<S>("controller", nestedMap<&S::controller, kControllerRows>(true), "the strategy"),
@@ -300,12 +383,17 @@ inline constexpr std::array kScenarioRows = {
            "at this (default 20)",
            positive(100, "rad/s")),
     whole<S>("safety.overrun_limit", AT(S, safety.overrun_limit),
-             "consecutive real-time overruns that stop the run", closed(1, 1e6)),
+             "consecutive real-time overruns that stop the run (default: 33 ms of them, 10 at "
+             "300 Hz, in cycles of rates.control)",
+             closed(1, 1e6)),
     num<S>("log.memory_mb", AT(S, log.memory_mb),
            "MiB, the desktop session's log ring (it keeps the newest rows)",
            closed(1, 65536, "MiB")),
     row<S>("input", nestedList<&S::input, kInputRows>("t, axes"), "the scripted gamepad").phased(2),
     row<S>("events", nestedList<&S::events, kEventRows>("t", true), "actions at times").phased(2),
+    // Its entries keep their own grammar (app/config/expectations.hpp), read last: they are
+    // checked against the duration, the rates, the force axes, the joints and the events.
+    row<S>("expect", kExpectBinding, "the checks the run must pass").phased(3),
 };
 
 #undef AT
@@ -386,12 +474,37 @@ void cyclesBounded(const Scenario& s, const Ctx& c) {
   throw cfg::Fail{"duration", c.lineOf("duration"), buf};
 }
 
+/// The settings given as times, in cycles of rates.control (a faster loop is never worse: a
+/// window or a watchdog keeps its meaning in seconds). A file that gives the cycles keeps them.
+void rateScaled(Scenario& s, const Ctx& c) {
+  const bool cycles = c.lines && c.lines->count("filters.velocity_window") > 0;
+  const bool times = c.lines && c.lines->count("filters.velocity_window_s") > 0;
+  if (cycles && times) {
+    throw cfg::Fail{"filters.velocity_window_s", c.lineOf("filters.velocity_window_s"),
+                    "found both velocity_window (cycles, line " +
+                        std::to_string(c.lineOf("filters.velocity_window")) +
+                        ") and velocity_window_s (seconds); allowed one of them"};
+  }
+  const auto cyclesOf = [&](double seconds) {
+    return static_cast<int>(std::max(1L, std::lround(seconds * s.rates.control)));
+  };
+  if (!cycles) {
+    const int n = s.arm.joints();
+    for (int j = 0; j < control::kMaxJoints; ++j)
+      s.filters.velocity_window[static_cast<std::size_t>(j)] = cyclesOf(
+          j < n && s.velocity_window_s.size() == n ? s.velocity_window_s[j] : windowS(c, j));
+  }
+  if (!(c.lines && c.lines->count("safety.overrun_limit") > 0))
+    s.safety.overrun_limit = cyclesOf(kOverrunLimitS);
+}
+
 void afterPhase(int phase, Scenario& s, Ctx& c) {
   if (phase == 0) {
     loadArm(s, c);
   } else if (phase == 1) {
     ratesAgree(s, c);
     hysteresis(s, c);
+    rateScaled(s, c);
   } else {
     cyclesBounded(s, c);
   }

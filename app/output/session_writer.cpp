@@ -3,7 +3,9 @@
 #include <charconv>
 #include <filesystem>
 
+#include "app/config/expectations.hpp"
 #include "app/config/scenario_keys.hpp"
+#include "app/config/yaml_load.hpp"
 #include "app/output/atomic_file.hpp"
 
 namespace forcelab::app {
@@ -127,6 +129,25 @@ Scenario sessionScenario(const Simulation& sim) {
   control::ParamValues params = sim.recordStartParams();
   for (const auto& a : rec->actions)
     if (a.cycle < last) sc.events.push_back(eventOf(a.action, t(a.cycle), running, params, nj));
+  // The scenario's checks that still hold for the session: one whose window or event the session
+  // does not reach (it is shorter, or has other events) is left out, since the reader would
+  // refuse it.
+  std::vector<Expectation> kept;
+  for (const Expectation& e : sc.expect) {
+    ConfigError err;
+    YamlLimits lim;
+    lim.marks = false;
+    const std::optional<YAML::Node> n = loadYamlText(e.source, "expect", lim, err);
+    if (!n) continue;
+    YAML::Node list(YAML::NodeType::Sequence);
+    list.push_back(*n);
+    try {
+      (void)parseExpectations(cfg::Val(list, "expect", e.line), sc);
+      kept.push_back(e);
+    } catch (const cfg::Fail&) {
+    }
+  }
+  sc.expect = std::move(kept);
   return sc;
 }
 

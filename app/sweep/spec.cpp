@@ -130,7 +130,9 @@ std::optional<Spec> parseSpecText(const std::string& text_in, const std::string&
     const Val r{*root, "", 1};
     if (!r.node.IsMap()) r.fail(found(r.node), "a map with keys scenario, seeds, axes, map");
     bool have_scenario = false, have_axes = false;
-    forEach(r, {"scenario", "seeds", "axes", "map"}, [&](const std::string& k, const Val& v) {
+    const std::vector<std::string_view> spec_keys = {"scenario", "seeds", "axes", "map",
+                                                     "classify"};
+    forEach(r, spec_keys, [&](const std::string& k, const Val& v) {
       if (k == "scenario") {
         s.scenario = text(v, "a path to a scenario file");
         scenario_line = v.line();
@@ -169,6 +171,11 @@ std::optional<Spec> parseSpecText(const std::string& text_in, const std::string&
         }
       } else if (k == "map") {
         map_val = v;
+      } else if (k == "classify") {
+        const std::string w = text(v, "metrics or expectations");
+        if (w != "metrics" && w != "expectations") v.fail(found(v.node), "metrics or expectations");
+        s.by_expectations = w == "expectations";
+        s.classify_line = v.line();
       }
     });
     if (!have_scenario) r.fail("no 'scenario'", "a map with a scenario, seeds, axes and map");

@@ -68,11 +68,9 @@ std::string SafetyFilter::configure(const ArmModel* model, const SafetyLimits& l
         positive("safety max_turn", l.max_turn, true),
         positive("safety torque_rate", l.torque_rate), positive("sensor rate", l.sensor_rate),
         positive("sensor timeout periods", l.sensor_timeout_periods),
-        positive("hold omega", l.hold_omega), positive("control period", dt)})
+        positive("hold omega", l.hold_omega), positive("resolver timeout", l.resolver_timeout_s),
+        positive("control period", dt)})
     if (!e.empty()) return e;
-  if (l.resolver_timeout_cycles < 1)
-    return "resolver timeout: found " + std::to_string(l.resolver_timeout_cycles) +
-           " cycles; allowed 1 or more";
   model_ = model;
   lim_ = l;
   dt_ = dt;
@@ -91,7 +89,7 @@ void SafetyFilter::trip(SafetyReason r, const VecJ& q) noexcept {
 
 SafetyReason SafetyFilter::check(const SafetyInput& in, const VecJ& tau) noexcept {
   if (!tau.allFinite()) return SafetyReason::kNonFinite;
-  if (!in.resolver_finite || resolver_stale_ > lim_.resolver_timeout_cycles)
+  if (!in.resolver_finite || resolver_stale_ * dt_ > lim_.resolver_timeout_s + 1e-9)
     return SafetyReason::kResolverWatchdog;
   if (sensor_age_ > lim_.sensor_timeout_periods / lim_.sensor_rate + 1e-9)
     return SafetyReason::kSensorWatchdog;

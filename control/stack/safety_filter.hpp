@@ -7,7 +7,7 @@
 //   a non-finite torque command;
 //   the resolver watchdog: a joint reading that is not finite, or no new resolver sample (the
 //     sequence counter the joint controllers report did not advance) for more than
-//     resolver_timeout_cycles control cycles;
+//     resolver_timeout_s (two cycles at 300 Hz, 6.7 ms at any control rate);
 //   the force sensor watchdog: no accepted strain-gauge set (a new sequence number, finite counts,
 //     not one the drop rule ignores) for more than sensor_timeout_periods periods of the sensor's
 //     nominal rate, on the controller's clock;
@@ -60,7 +60,8 @@ struct SafetyLimits {
   VecJ joint_speed;
   double sensor_rate = 416;           // Hz, the force sensor's nominal rate
   double sensor_timeout_periods = 5;  // sensor periods without an accepted set before a stop
-  int resolver_timeout_cycles = 2;    // control cycles without a new resolver sample
+  /// s without a new resolver sample before a stop: 2 cycles at 300 Hz, the same time at any rate.
+  double resolver_timeout_s = 2.0 / 300;
   /// The hold at a stop is a joint PD sized on each joint's effective inertia I_j = 1/(D^-1)_jj
   /// where the run starts (control::effectiveJointInertia): kp = w^2 I_j, kd = 2 w I_j,
   /// critically damped at w = hold_omega, so it is as stiff on a heavy shoulder as on a light
@@ -84,8 +85,8 @@ class SafetyFilter {
   /// Validates and takes the limits: `lim.torque_limit` one finite value > 0 per joint of
   /// `model`; `lim.joint_speed` empty (then the model's URDF velocity limits) or one finite value
   /// >= 0 per joint; max_force, max_speed, torque_rate, sensor_rate, sensor_timeout_periods and
-  /// hold_omega finite and > 0; max_turn finite and >= 0; resolver_timeout_cycles >= 1; `dt` > 0.
-  /// Returns the problem in one line ("" when valid); an invalid configuration changes nothing.
+  /// hold_omega finite and > 0; max_turn finite and >= 0; resolver_timeout_s finite and > 0; `dt` >
+  /// 0. Returns the problem in one line ("" when valid); an invalid configuration changes nothing.
   std::string configure(const ArmModel* model, const SafetyLimits& lim, double dt);
   /// Sizes the hold on the joints' inertias (I_j at the start pose; ControlStack::start).
   void setHoldInertia(const VecJ& joint_inertia) noexcept {

@@ -239,9 +239,11 @@ TEST(Scenario, OutOfRange) {
   expectError("actuator: {torque_scale: 2.01}\n", "actuator.torque_scale", 1, "(0, 2]");
   expectError("actuator: {friction: [0, 0, -1, 0, 0, 0]}\n", "actuator.friction[2]", 1, "found -1");
   expectError("filters: {velocity_window: [5, 5, 0, 3, 3, 3]}\n", "filters.velocity_window[2]", 1,
-              "[1, 100]");
-  expectError("filters: {velocity_window: [5, 5, 5, 3, 3, 101]}\n", "filters.velocity_window[5]", 1,
-              "[1, 100]");
+              "[1, 2000]");
+  expectError("filters: {velocity_window: [5, 5, 5, 3, 3, 2001]}\n", "filters.velocity_window[5]",
+              1, "[1, 2000]");
+  expectError("filters: {velocity_window_s: [0.01, 0.01, 0.01, 0.01, 0.01, 0]}\n",
+              "filters.velocity_window_s[5]", 1, "(0, 0.1] s");
   expectError("hybrid:\n  to_force: 1.0\n  from_force: 1.0\n", "hybrid.to_force", 2,
               "to_force > from_force");
   expectError("hybrid: {from_force: -1, to_force: 2}\n", "hybrid.from_force", 1, "found -1");
@@ -449,6 +451,19 @@ std::pair<std::string, std::string> settingOf(const std::string& key, const std:
   if (key == "events[i].thresholds")
     return {"events:\n  - {t: 0, thresholds: [" + v + ", 0]}\n", "events[0].thresholds[0]"};
   if (key == "arm.q0") return {"arm: {q0: " + six + "}\n", "arm.q0[0]"};
+  if (key.rfind("expect[i].", 0) == 0) {
+    // One entry of the kind that takes the field (app/config/expectations.hpp), valid but for it.
+    const std::string f = key.substr(10);
+    const std::string entry =
+        f == "joint"  ? "{signal: Tau, joint: " + v + ", stat: max, max: 1}"
+        : f == "tol"  ? "{metric: peak_force, near: 1, tol: " + v + "}"
+        : f == "last" ? "{signal: TrueForc, axis: z, stat: mean, last: " + v + ", min: 0}"
+        : f == "index"
+            ? "{signal: TrueForc, axis: z, stat: mean, after: contact, index: " + v + ", min: 0}"
+        : f == "equal" ? "{count: contacts, equal: " + v + "}"
+                       : "{count: contacts, " + f + ": " + v + "}";
+    return {"expect:\n  - " + entry + "\n", "expect[0]." + f};
+  }
   if (key == "surface.position" || key == "surface.size") {
     const auto dot = key.find('.');
     return {"surface: {" + key.substr(dot + 1) + ": [" + v + ", 0.5, 0.5]}\n", key + "[0]"};
@@ -481,6 +496,8 @@ TEST(Scenario, KeyTableIsWhatTheParserEnforces) {
       if (k.integer) return std::to_string(std::llround(b) + (open ? 0 : dir));
       return number(open ? b : b + dir * std::max(1e-9 * std::fabs(b), 1e-12));
     };
+    // An expectation's bounds (min, max, near) take any finite number: nothing lies outside.
+    if (key.rfind("expect[i].", 0) == 0 && !std::isfinite(r.lo) && !std::isfinite(r.hi)) continue;
     if (std::isfinite(r.lo)) outside.push_back(beyond(r.lo, r.lo_open, -1));
     if (std::isfinite(r.hi)) outside.push_back(beyond(r.hi, r.hi_open, +1));
     ASSERT_FALSE(outside.empty()) << key << ": a number key without a bound";

@@ -63,6 +63,30 @@ TEST(ScenarioKeys, TheDefaultAndEveryShippedScenarioReadBackEqualFromTheWriter) 
   EXPECT_GE(n, 25);
 }
 
+// Keys from the other branches are rows like every other: the velocity window as a time (issue
+// 20) and the expectations (issue 16) are written, read back the same and written again the same.
+TEST(ScenarioKeys, TheWindowAsATimeAndTheExpectationsAreRowsTheWriterWrites) {
+  const std::string path = ft::assetDir() + "/scenarios/rates.yaml";
+  const app::Scenario t =
+      parsed("rates: {control: 1000}\nfilters: {velocity_window_s: 0.02}\n", path);
+  EXPECT_EQ(t.filters.velocity_window[0], 20);
+  const std::string text = app::scenarioYaml(t, "");
+  EXPECT_NE(text.find("velocity_window_s"), std::string::npos) << text;
+  // The cycles are not written beside the time (the reader takes one of the two).
+  EXPECT_EQ(text.find("velocity_window:"), std::string::npos) << text;
+  expectRoundTrip(t, "a window as a time");
+  const app::Scenario e = parsed(
+      "expect:\n  - {metric: steady_error, axis: z, min: -0.5, max: 0.5}\n"
+      "  - {signal: TrueForc, axis: z, stat: mean, last: 0.5, near: 10, tol: 0.4}\n"
+      "  - {count: contact_losses, max: 0}\n  - {safety_stop: none}\n",
+      path);
+  ASSERT_EQ(e.expect.size(), 4U);
+  const std::string etext = app::scenarioYaml(e, "");
+  EXPECT_NE(etext.find("expect:"), std::string::npos) << etext;
+  EXPECT_NE(etext.find("safety_stop: none"), std::string::npos) << etext;
+  expectRoundTrip(e, "four expectations");
+}
+
 // The writer counts the YAML nodes it writes as the reader counts them, so its check against
 // kMaxScenarioNodes is the reader's: a text of N nodes reads with a bound of N, not of N - 1.
 TEST(ScenarioKeys, TheWriterCountsNodesAsTheReaderDoes) {
@@ -164,7 +188,15 @@ TEST(ScenarioKeys, EveryKeyIsReadWrittenComparedAndOverridden) {
   const app::Scenario base = parsed(kBase, path);
   expectRoundTrip(base, "the base");
   int covered = 0;
+  int expect_keys = 0;
   for (const app::keys::KeyInfo& k : app::scenarioKeys()) {
+    // The expectations are one row whose entries keep their own grammar (their fields are
+    // checked by the Expectations tests; written and read back by
+    // TheWindowAsATimeAndTheExpectationsAreRowsTheWriterWrites).
+    if (k.key.rfind("expect[i].", 0) == 0) {
+      ++expect_keys;
+      continue;
+    }
     std::string set;
     if (const auto it = kOtherKeys.find(k.key); it != kOtherKeys.end()) {
       set = it->second;
@@ -181,7 +213,8 @@ TEST(ScenarioKeys, EveryKeyIsReadWrittenComparedAndOverridden) {
     expectRoundTrip(changed, set);
     ++covered;
   }
-  EXPECT_EQ(covered, static_cast<int>(app::scenarioKeys().size()));
+  EXPECT_EQ(covered + expect_keys, static_cast<int>(app::scenarioKeys().size()));
+  EXPECT_EQ(expect_keys, 17);
   EXPECT_GE(covered, 55);
 }
 
