@@ -302,8 +302,8 @@ TEST_F(SafetyTest, ALimitThatDoesNotFitTheArmIsRefusedInConfigure) {
        [](SafetyLimits& l) { l.max_force = std::nan(""); }},
       {"safety max_turn: found -1.000000; allowed a finite number >= 0",
        [](SafetyLimits& l) { l.max_turn = -1; }},
-      {"resolver timeout: found 0 cycles; allowed 1 or more",
-       [](SafetyLimits& l) { l.resolver_timeout_cycles = 0; }},
+      {"resolver timeout: found 0.000000; allowed a finite number > 0",
+       [](SafetyLimits& l) { l.resolver_timeout_s = 0; }},
   };
   for (const Case& c : cases) {
     SafetyLimits bad = lim;
