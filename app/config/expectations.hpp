@@ -123,6 +123,75 @@ inline constexpr std::array<ExpectFieldSpec, 17> kExpectFields = {{
     {"equal", false, false, true, false},
 }};
 
+/// The fields as keys (expect[i].NAME in `forcelab --list-keys` and README's table; the `expect`
+/// row of the scenario key table lists these): meaning, the interval of numbers accepted, what
+/// else. The entries keep their own grammar (parseExpectations); these are its ranges.
+struct ExpectKey {
+  std::string_view name, meaning;
+  cfg::Range range{};
+  bool numeric = false, integer = false;
+  std::string_view also{};
+};
+namespace expect_keys {
+inline constexpr cfg::Range kAtLeast0{0, cfg::kInf, false, false, {}};
+constexpr ExpectKey num(std::string_view k, std::string_view meaning, cfg::Range r,
+                        std::string_view also = {}) {
+  return {k, meaning, r, true, false, also};
+}
+constexpr ExpectKey whole(std::string_view k, std::string_view meaning, cfg::Range r,
+                          std::string_view also = {}) {
+  return {k, meaning, r, true, true, also};
+}
+constexpr ExpectKey other(std::string_view k, std::string_view meaning, std::string_view also) {
+  return {k, meaning, {}, false, false, also};
+}
+}  // namespace expect_keys
+inline constexpr std::array kExpectKeys = {
+    // One kind key per entry: metric, signal, count or safety_stop.
+    expect_keys::other("metric", "a metric of the run on a force axis (README \"Metrics\")",
+                       "peak_force overshoot settle_time steady_error ringing_rms contact_losses "
+                       "first_contact"),
+    expect_keys::other("signal", "a statistic of a log column over a window",
+                       "RefForc MezForc Filter_Forc Fdot MezXVel MezP SHybrid TrueForc contact Tau "
+                       "RefP"),
+    expect_keys::other("count", "how many times something happened in the run (or the window)",
+                       "switches gain_changes mode_switches safety_stops contacts contact_losses"),
+    expect_keys::other(
+        "safety_stop",
+        "the safety stop: none in the window, or one with this reason (any: whichever)",
+        "none, any or a stop's name (README \"Safety filter\")"),
+    expect_keys::other("axis",
+                       "task axis of the metric or column (a metric's default: the first of "
+                       "hybrid.force_axes)",
+                       "x y z rx ry rz; a metric's: one of hybrid.force_axes"),
+    expect_keys::whole("joint", "joint of a per-joint column (Tau)", cfg::closed(0, 6),
+                       "below the arm's joint count"),
+    expect_keys::other("stat", "statistic of the column over the window",
+                       "mean min max rms std final"),
+    expect_keys::other("from", "s, start of the window (default: the run's start, or the event)",
+                       "a number, end or end-X; inside [0, duration]"),
+    expect_keys::other("to", "s, end of the window (default: the run's end)",
+                       "a number, end or end-X; after from, inside [0, duration]"),
+    expect_keys::num("last", "s, the window is the run's last this many seconds",
+                     cfg::positive(3600, "s"), "<= duration; not with from or to"),
+    expect_keys::other("after", "the window's numbers are offsets (s) from this event's row",
+                       "switch gains mode_switch safety_stop contact contact_loss"),
+    expect_keys::whole("index", "which occurrence of the event (0: the first)", cfg::closed(0, 1e6),
+                       "a switch or gain change the scenario's events hold"),
+    expect_keys::num("min", "the lowest value that passes", cfg::Range{}),
+    expect_keys::num("max", "the highest value that passes", cfg::Range{}, ">= min"),
+    expect_keys::num("near", "the value expected, within tol", cfg::Range{},
+                     "with tol; not with min or max"),
+    expect_keys::num("tol", "how far from near still passes", expect_keys::kAtLeast0, "with near"),
+    expect_keys::whole("equal", "the count expected (count only)", cfg::closed(0, 1e9)),
+};
+/// The interval field `name` accepts; a field that is not a number does not compile.
+consteval cfg::Range expectRange(std::string_view name) {
+  for (const ExpectKey& k : kExpectKeys)
+    if (k.name == name && k.numeric) return k.range;
+  throw "an expect field that is not a number";
+}
+
 /// A window bound: an absolute time, or relative to the run's end, or an offset from an event.
 struct ExpectTime {
   double value = 0;       // s

@@ -60,7 +60,7 @@ int usage(const std::string& msg) {
 const std::set<std::string>& scenarioTopKeys() {
   static const std::set<std::string> keys = [] {
     std::set<std::string> k;
-    for (const auto& e : keys::kScenarioKeys) {
+    for (const auto& e : scenarioKeys()) {
       const std::string key(e.key);
       k.insert(key.substr(0, key.find_first_of(".[")));
     }

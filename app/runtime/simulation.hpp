@@ -124,7 +124,8 @@ class Simulation {
 
   // ---- actions (control thread, between cycles) ----
   /// Applies an action now. False when it was rejected (act::Gains for a strategy no longer
-  /// running). A Switch takes the strategy; the old one waits in retired() until taken.
+  /// running, or with values the running law refuses: control::paramsValid). A Switch takes the
+  /// strategy; the old one waits in retired() until taken.
   bool apply(act::Action& a) noexcept;
   /// The event (control/stack/commands.hpp's kEvents) of the last action apply() took, and its
   /// argument: what the plots' marker of it says.
@@ -142,8 +143,11 @@ class Simulation {
   /// scenario key's value), overlaid with `gains`. Gains must belong to `info`.
   control::ParamValues paramsFor(const control::StrategyInfo& info,
                                  const std::map<std::string, control::GainValue>& gains) const;
+  /// Builds `info` with `p` on this arm (control::makeStrategy: nullptr with `err` when `p` is
+  /// not valid for it).
   std::unique_ptr<control::Strategy> makeStrategy(const control::StrategyInfo& info,
-                                                  const control::ParamValues& p) const;
+                                                  const control::ParamValues& p,
+                                                  std::string& err) const;
 
   void recordCycleTime(double us) noexcept;
 
@@ -225,8 +229,8 @@ class Simulation {
   control::HybridMask prev_mode_;
   int type_ = 0;
   std::uint32_t instance_ = 0;
-  std::array<bool, 32> used_{};                   // registry indices that have run
-  act::Event pending_event_ = act::Event::kNone;  // for the next log row
+  std::array<bool, control::kMaxStrategies> used_{};  // registry indices that have run
+  act::Event pending_event_ = act::Event::kNone;      // for the next log row
   std::uint8_t pending_arg_ = 0;
   act::Event applied_event_ = act::Event::kNone;  // of the last apply() that took effect
   std::uint8_t applied_arg_ = 0;
