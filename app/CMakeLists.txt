@@ -10,7 +10,7 @@ function(forcelab_app_library name)
   target_link_libraries(forcelab_app_${name} ${ARGN})
 endfunction()
 
-forcelab_app_library(config PUBLIC forcelab_control yaml-cpp PRIVATE PkgConfig::URDFDOM SDL2::SDL2)
+forcelab_app_library(config PUBLIC forcelab_control yaml-cpp PRIVATE PkgConfig::URDFDOM)
 forcelab_app_library(input PUBLIC forcelab_app_config PRIVATE SDL2::SDL2 yaml-cpp)
 forcelab_app_library(runtime PUBLIC forcelab_app_input forcelab_app_config forcelab_physics
                      forcelab_control Threads::Threads)

@@ -1,5 +1,5 @@
 // Teleoperation input from a device: a gamepad through SDL2's GameController API (hot-plug, dead
-// zone, the mapping of app/config/mapping.hpp, rumble), the keyboard as a fallback with the same
+// zone, the mapping of app/input/mapping.hpp, rumble), the keyboard as a fallback with the same
 // meaning, and SDL's community mappings (gamecontrollerdb.txt). The device is read on the thread
 // that runs SDL's event loop (the UI's); its deflections reach the control thread through
 // LiveInput and the 30 Hz reader (app/input/reader.hpp), the same path the scripted input takes.
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "app/config/mapping.hpp"
+#include "app/input/mapping.hpp"
 #include "control/model/types.hpp"
 
 union SDL_Event;

@@ -1,5 +1,5 @@
 // The mapping file parser, on the shared validation toolkit.
-#include "app/config/mapping.hpp"
+#include "app/input/mapping.hpp"
 
 #include <SDL.h>
 
