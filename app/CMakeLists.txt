@@ -18,11 +18,8 @@ set(_front_ui "")
 if(TARGET forcelab_ui)
   set(_front_ui forcelab_ui)
 endif()
-forcelab_app_library(output PUBLIC forcelab_app_runtime forcelab_control ${_front_ui}
+forcelab_app_library(output PUBLIC forcelab_app_runtime forcelab_control
                      PRIVATE nlohmann_json::nlohmann_json)
-if(TARGET forcelab_ui)
-  target_compile_definitions(forcelab_app_output PUBLIC FORCELAB_HAVE_UI=1)
-endif()
 # Metrics of a run (compare, the desktop app, sweeps).
 forcelab_app_library(analysis PUBLIC forcelab_app_runtime forcelab_app_config forcelab_control
                      PRIVATE nlohmann_json::nlohmann_json)
@@ -33,6 +30,11 @@ forcelab_app_library(front PUBLIC forcelab_app_sweep forcelab_app_analysis force
                      forcelab_app_output forcelab_app_input forcelab_app_config ${_front_ui}
                      PRIVATE SDL2::SDL2 nlohmann_json::nlohmann_json)
 target_compile_definitions(forcelab_app_front PRIVATE FORCELAB_VERSION="${PROJECT_VERSION}")
+# Only front/ draws (the desktop app, --screenshot, compare.png, map.png): the one room that links
+# ui/ and sees FORCELAB_HAVE_UI. A sweep worker (sweep/, output/) links no ImGui.
+if(TARGET forcelab_ui)
+  target_compile_definitions(forcelab_app_front PUBLIC FORCELAB_HAVE_UI=1)
+endif()
 if(NOT TARGET forcelab_ui)
   # The Timing panel's window feeds ui/panels; without the UI there is no panel to feed.
   get_target_property(_front_src forcelab_app_front SOURCES)

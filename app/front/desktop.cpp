@@ -35,7 +35,7 @@
 
 #ifdef FORCELAB_HAVE_UI
 #include "app/front/timing_window.hpp"
-#include "app/output/ui_bridge.hpp"
+#include "app/front/ui_bridge.hpp"
 #include "ui/offscreen.hpp"
 #include "ui/window.hpp"
 #endif

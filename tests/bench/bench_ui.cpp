@@ -11,7 +11,7 @@
 #include "app/config/scenario.hpp"
 #include "app/front/timing_window.hpp"
 #include "app/input/reader.hpp"
-#include "app/output/ui_bridge.hpp"
+#include "app/front/ui_bridge.hpp"
 #include "app/runtime/live_session.hpp"
 #include "app/runtime/simulation.hpp"
 #include "ui/offscreen.hpp"

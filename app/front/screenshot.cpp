@@ -1,9 +1,9 @@
-#include "app/output/screenshot.hpp"
+#include "app/front/screenshot.hpp"
 
 #include "app/output/atomic_file.hpp"
 
 #ifdef FORCELAB_HAVE_UI
-#include "app/output/ui_bridge.hpp"
+#include "app/front/ui_bridge.hpp"
 #include "ui/offscreen.hpp"
 #endif
 

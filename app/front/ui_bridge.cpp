@@ -1,4 +1,4 @@
-#include "app/output/ui_bridge.hpp"
+#include "app/front/ui_bridge.hpp"
 
 #ifdef FORCELAB_HAVE_UI
 
