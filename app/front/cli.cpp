@@ -10,9 +10,11 @@
 
 #include "app/config/scenario.hpp"
 #include "app/config/scenario_keys.hpp"
-#include "app/front/figures.hpp"
+#include "app/front/compare.hpp"
+#include "app/front/desktop.hpp"
 #include "app/front/headless.hpp"
 #include "app/front/report.hpp"
+#include "app/front/sweep_cmd.hpp"
 #include "app/input/virtual_pad.hpp"
 #include "app/runtime/rt.hpp"
 #include "control/strategies/strategy.hpp"

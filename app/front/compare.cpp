@@ -1,5 +1,7 @@
 // forcelab compare RUN... --out DIR: every run's metrics (compare.json) and the overlay of their
 // forces with the metrics table (compare.png).
+#include "app/front/compare.hpp"
+
 #include <cstdio>
 #include <cstring>
 #include <filesystem>

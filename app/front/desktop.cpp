@@ -3,6 +3,8 @@
 // simulation runs on the periodic real-time thread until the window closes. The UI draws a copied
 // LiveFrame and sends typed Requests; nothing it does can make the control thread wait, and the
 // log's export reads the ring while the arm keeps running.
+#include "app/front/desktop.hpp"
+
 #include <SDL.h>
 
 #include <atomic>

@@ -39,9 +39,4 @@ ui::MapFigure mapFigureOf(const sweep::Spec& spec, const sweep::Results& results
                           const sweep::MapData& map);
 #endif
 
-/// Runs `forcelab compare RUN... --out DIR` (argv after "compare"); returns the exit status.
-int runCompare(int argc, char** argv);
-/// Runs `forcelab sweep ...` (argv after "sweep"); returns the exit status.
-int runSweep(int argc, char** argv);
-
 }  // namespace forcelab::app

@@ -7,8 +7,8 @@
 #include <set>
 
 #include "app/front/report.hpp"
-#include "app/output/run_outputs.hpp"
 #include "app/front/screenshot.hpp"
+#include "app/output/run_outputs.hpp"
 #include "app/runtime/live_session.hpp"
 #include "app/runtime/rt.hpp"
 #include "app/runtime/simulation.hpp"

@@ -1,36 +1,19 @@
-// The two ways a scenario runs: headless (fast or --realtime) and the desktop app.
+// A scenario run headless (fast or --realtime), and what the program says around any run.
 #pragma once
 
 #include <memory>
 #include <string>
 
 #include "app/config/scenario.hpp"
-#include "app/input/gamepad.hpp"
+#include "app/front/options.hpp"
 
 namespace forcelab::app {
 
 class Simulation;
-class VirtualPad;
-
-struct Options {
-  bool headless = false, realtime = false, quiet = false;
-  bool play_script = false;  // desktop app: play the scenario's input script from the start
-  double log_memory_mb = 0;  // desktop app: the log ring's size (0: the scenario's log.memory_mb)
-  std::string scenario, out, screenshot;
-  std::string record_session;  // desktop app: write the session as a scenario when it closes
-  std::string reference;       // desktop app: a log.csv drawn as the reference run
-  std::string sweep_results;   // desktop app: a sweep's results.csv to show as a map
-  Mapping mapping = defaultMapping();  // gamepad and keyboard (desktop app)
-  std::string controller_db;           // SDL gamecontrollerdb.txt to load (desktop app)
-  std::shared_ptr<VirtualPad> pad;     // scripted SDL virtual gamepad, parsed (desktop app)
-  ParseOptions parse;                  // --set KEY=VALUE overrides, --keep-events
-};
 
 /// Runs the scenario headless and writes DIR/log.csv and DIR/summary.json. Returns the exit
 /// status (0, 1, 2 or 3 as the contract says).
 int runHeadless(const Scenario& sc, const Options& o);
-/// Opens the desktop app on the scenario.
-int runDesktop(const Scenario& sc, const Options& o);
 
 /// The exit of a program stopped by SIGINT or SIGTERM before its run started (while the scenario,
 /// the URDF or the power-up loaded): one line on stderr, nothing written, exit status 1.

@@ -6,6 +6,8 @@
 // DIR/shard.csv (its rows, each after its point index) and DIR/shard.json (which shard, and the
 // sweep.json text of the whole sweep); --merge checks that the shards are one sweep's, all there
 // once, and writes the same three files a whole run writes, byte for byte.
+#include "app/front/sweep_cmd.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>

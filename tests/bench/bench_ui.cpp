@@ -10,8 +10,8 @@
 
 #include "app/config/scenario.hpp"
 #include "app/front/timing_window.hpp"
-#include "app/input/reader.hpp"
 #include "app/front/ui_bridge.hpp"
+#include "app/input/reader.hpp"
 #include "app/runtime/live_session.hpp"
 #include "app/runtime/simulation.hpp"
 #include "ui/offscreen.hpp"
