@@ -1,12 +1,18 @@
 #include "app/output/run_outputs.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <climits>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "app/config/validate.hpp"
 #include "app/output/atomic_file.hpp"
 #include "app/output/log_csv.hpp"
 
@@ -63,50 +69,107 @@ std::string summaryJson(const Simulation& sim, const SessionSummary* session) {
 
 namespace {
 
+/// The temporary of an output file is its name plus ".tmp-XXXXXX" (AtomicFile).
+constexpr std::size_t kTempSuffix = 11;
+
+/// "found ...; allowed ..." about the folder's path as text (its length, its names' lengths), or
+/// "".
+std::string pathProblem(const std::string& dir, std::initializer_list<const char*> files) {
+  std::size_t longest_file = 0;
+  for (const char* f : files) longest_file = std::max(longest_file, std::strlen(f));
+  const std::size_t max_dir = PATH_MAX - 1 - (1 + longest_file + kTempSuffix);
+  if (dir.size() > max_dir)
+    return "found a path of " + std::to_string(dir.size()) + " bytes; allowed at most " +
+           std::to_string(max_dir) + " (PATH_MAX " + std::to_string(PATH_MAX) +
+           ", with the file names and their temporaries)";
+  for (const auto& part : std::filesystem::path(dir)) {
+    const std::string name = part.string();
+    if (name.size() > NAME_MAX)
+      return "found a name of " + std::to_string(name.size()) + " bytes ('" + cfg::shorten(name) +
+             "'); allowed names of at most " + std::to_string(NAME_MAX) + " bytes (NAME_MAX)";
+  }
+  return {};
+}
+
+/// Creates and removes a probe in `folder` (a file when it is the output folder itself, a folder
+/// when the output folder is still to be made below it): the one sure way to know that the kernel
+/// lets us (/proc, /sys, a read-only or full mount, an ACL). "" when it could, else why not.
+std::string probe(const std::filesystem::path& folder, bool make_folder) {
+  std::string tmpl = (folder / ".forcelab-probe-XXXXXX").string();
+  if (make_folder) {
+    if (::mkdtemp(tmpl.data()) == nullptr) return std::strerror(errno);
+    ::rmdir(tmpl.c_str());
+    return {};
+  }
+  const int fd = ::mkostemp(tmpl.data(), O_CLOEXEC);
+  if (fd < 0) return std::strerror(errno);
+  ::close(fd);
+  ::unlink(tmpl.c_str());
+  return {};
+}
+
 /// "found ...; allowed ..." about `dir` for --out, or "" when it will do.
-std::string outputDirProblem(const std::string& dir) {
+std::string outputDirProblem(const std::string& dir, std::initializer_list<const char*> files) {
   namespace fs = std::filesystem;
   if (dir.empty()) return "found an empty folder name; allowed a folder to write log.csv into";
-  std::error_code ec;
-  fs::path p = fs::absolute(fs::path(dir), ec);
-  if (ec) p = fs::path(dir);
-  p = p.lexically_normal();
-  if (!p.has_filename()) p = p.parent_path();  // "out/" -> "out"
-  // The folder itself, or the nearest ancestor that exists (the folders below it are created).
-  fs::path existing = p;
-  while (!fs::exists(existing, ec)) {
-    if (!existing.has_parent_path() || existing.parent_path() == existing) break;
-    existing = existing.parent_path();
+  if (std::string p = pathProblem(dir, files); !p.empty()) return p;
+  // The folder itself, or the nearest ancestor that exists (the folders below it are created),
+  // found the way the kernel will walk the path: "file/../out" needs `file` to be a folder.
+  const fs::path given(dir);
+  fs::path prefix, existing = given.is_absolute() ? fs::path("/") : fs::path(".");
+  bool complete = true;
+  for (const auto& part : given) {
+    prefix /= part;
+    struct stat st {};
+    if (::stat(prefix.c_str(), &st) != 0) {
+      if (errno == ENOENT) {
+        complete = false;
+        break;
+      }
+      return "found a path the system refuses at " + prefix.string() + " (" + std::strerror(errno) +
+             "); allowed a folder, or a path forcelab can create";
+    }
+    if (!S_ISDIR(st.st_mode))
+      return "found " + std::string(prefix == given ? "a file" : "a file at " + prefix.string()) +
+             " where a folder should be; allowed a folder, or a path forcelab can create";
+    existing = prefix;
   }
-  if (!fs::is_directory(existing, ec)) {
-    return "found " + std::string(existing == p ? "a file" : "a file at " + existing.string()) +
-           " where a folder should be; allowed a folder, or a path forcelab can create";
-  }
+  const bool is_final = complete;
   if (::access(existing.c_str(), W_OK | X_OK) != 0) {
     const std::string why = std::strerror(errno);
-    return "found " + std::string(existing == p ? "a folder" : "the folder " + existing.string()) +
+    return "found " + std::string(is_final ? "a folder" : "the folder " + existing.string()) +
            " this process cannot write in (" + why + "); allowed a writable folder";
   }
-  if (existing == p) {
-    for (const char* f : {"log.csv", "summary.json"}) {
-      if (fs::is_directory(p / f, ec))
-        return "found a folder at " + (p / f).string() + "; allowed a file (or nothing) there";
+  if (is_final) {
+    std::error_code ec;
+    for (const char* f : files) {
+      if (fs::is_directory(given / f, ec))
+        return "found a folder at " + (given / f).string() + "; allowed a file (or nothing) there";
     }
   }
+  if (const std::string why = probe(existing, !is_final); !why.empty())
+    return "found " + std::string(is_final ? "a folder" : "the folder " + existing.string()) +
+           " where " + (is_final ? "no file" : "no folder") + " can be created (" + why +
+           "); allowed a folder on a writable file system";
   return {};
 }
 
 }  // namespace
 
-bool checkOutputDir(const std::string& dir, std::string& err) {
-  const std::string problem = outputDirProblem(dir);
+bool checkOutputDir(const std::string& dir, std::string& err,
+                    std::initializer_list<const char*> files) {
+  const std::string problem = outputDirProblem(dir, files);
   if (problem.empty()) return true;
-  err = "--out " + dir + ": " + problem;
+  // A path of thousands of characters is quoted by its ends: the message stays a line.
+  const std::string shown =
+      dir.size() <= 256 ? dir : dir.substr(0, 120) + "..." + dir.substr(dir.size() - 60);
+  err = "--out " + shown + ": " + problem;
   return false;
 }
 
-bool makeOutputDir(const std::string& dir, std::string& err) {
-  if (!checkOutputDir(dir, err)) return false;
+bool makeOutputDir(const std::string& dir, std::string& err,
+                   std::initializer_list<const char*> files) {
+  if (!checkOutputDir(dir, err, files)) return false;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (!ec) return true;

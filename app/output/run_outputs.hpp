@@ -1,6 +1,7 @@
 // What a run writes: DIR/log.csv (app/output/log_csv.hpp) and DIR/summary.json.
 #pragma once
 
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -32,14 +33,18 @@ std::string summaryJson(const Simulation& sim, const SessionSummary* session = n
 bool writeRunOutputs(const Simulation& sim, const std::string& dir, std::string& err,
                      bool live = false, const SessionSummary* session = nullptr);
 
-/// Checks, before a run and without creating anything, that `dir` can hold the outputs: it is a
-/// folder the process may write in, or it can be created (its nearest existing ancestor is such a
-/// folder), and neither log.csv nor summary.json in it is a folder. False with `err`
-/// ("--out DIR: found ...; allowed ...").
-bool checkOutputDir(const std::string& dir, std::string& err);
+/// Checks, before a run, that `dir` can hold the outputs: its path fits the system's limits
+/// (PATH_MAX, NAME_MAX), each folder on it as the kernel walks it is a folder ("file/../out" is
+/// refused), it is a folder the process may write in or it can be created (its nearest existing
+/// ancestor is such a folder), none of `files` in it is a folder, and a probe file (or folder)
+/// can really be created and removed there (/proc, /sys, a read-only mount). Creates nothing else.
+/// False with `err` ("--out DIR: found ...; allowed ...").
+bool checkOutputDir(const std::string& dir, std::string& err,
+                    std::initializer_list<const char*> files = {"log.csv", "summary.json"});
 
 /// checkOutputDir, then creates `dir` (and the folders above it) if missing: just before the
 /// outputs are written.
-bool makeOutputDir(const std::string& dir, std::string& err);
+bool makeOutputDir(const std::string& dir, std::string& err,
+                   std::initializer_list<const char*> files = {"log.csv", "summary.json"});
 
 }  // namespace forcelab::app

@@ -142,7 +142,9 @@ TEST(Outputs, FilesGetTheUsualMode) {
 }
 
 // --out is checked before the simulation is built: exit 2 (a bad flag), one line, no run (no
-// summary line), nothing created. It used to be found only after the whole run (exit 1).
+// summary line), nothing created. It used to be found only after the whole run (exit 1), also
+// (issue 21) under /proc or /sys, for a 4096-character path, a 300-character name and
+// "file/../dd" (the kernel needs `file` to be a folder to walk through it, whatever ".." says).
 TEST(Outputs, OutProblemsAreFoundBeforeTheRun) {
   ft::TempDir d;
   ft::writeText(d.file("file"), "x");
@@ -156,6 +158,12 @@ TEST(Outputs, OutProblemsAreFoundBeforeTheRun) {
        ": found a file at " + d.file("file") + " where a folder should be"},
       {d.file("taken"), "found a folder at " + d.file("taken") + "/log.csv; allowed a file"},
       {"", "--out: found an empty folder name"},
+      {d.file("file") + "/../dd", ": found a file at " + d.file("file") + " where a folder"},
+      {d.file(std::string(300, 'n')), "found a name of 300 bytes"},
+      {d.file(std::string(4096, 'p')), "found a path of "},
+      // Root may write in /proc's folders by their mode; only creating a file there tells.
+      {"/proc/forcelab-out", "--out /proc/forcelab-out: found the folder /proc "},
+      {"/proc/self", "--out /proc/self: found a folder "},
   };
   for (const auto& c : cases) {
     const auto r =
@@ -168,23 +176,52 @@ TEST(Outputs, OutProblemsAreFoundBeforeTheRun) {
   EXPECT_EQ(listing(d.path.string()), (std::set<std::string>{"file", "taken"}));
 }
 
-// A folder this process may not write in. Root may write anywhere, so as root the program runs as
-// the unprivileged user 65534 (setpriv, util-linux), for whom the 0555 folder is read-only.
-TEST(Outputs, ReadOnlyFolderIsFoundBeforeTheRun) {
-  std::string as_user;
-  if (::geteuid() == 0) {
-    if (ft::runShell("command -v setpriv").status != 0) GTEST_SKIP() << "no setpriv";
+/// The program and a scenario that an unprivileged user can run, in a world-readable folder of
+/// their own: the checkout may lie in a folder other users cannot enter (a home of mode 0700,
+/// /root, a mktemp -d folder), where user 65534 could read neither the program nor the assets.
+struct Unprivileged {
+  std::string as_user;   // the command's prefix ("" when not root: the test's own user will do)
+  std::string bin;       // the program
+  std::string scenario;  // a short press on a copy of the DD Arm II
+  explicit Unprivileged(const ft::TempDir& d) {
+    fs::permissions(d.path, fs::perms(0755));
+    bin = ft::forcelabBin();
+    scenario = d.file("press.yaml");
+    ft::writeText(scenario,
+                  "arm: {model: ddarm2.urdf, q0: [0.0, -0.3688, 1.1910, 0.0, 0.7486, "
+                  "0.0]}\nduration: 0.3\n");
+    fs::copy_file(ft::assetDir() + "/arms/ddarm2.urdf", d.file("ddarm2.urdf"));
+    if (::geteuid() != 0) return;
     as_user = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+    fs::create_directories(d.file("bin"));
+    bin = d.file("bin/forcelab");
+    fs::copy_file(ft::forcelabBin(), bin);
+    for (const std::string& f : {bin, scenario, d.file("ddarm2.urdf")})
+      fs::permissions(f, fs::perms(0755));
+    fs::permissions(d.file("bin"), fs::perms(0755));
   }
+};
+
+// A folder this process may not write in. Root may write anywhere, so as root the program runs as
+// the unprivileged user 65534 (setpriv, util-linux), for whom the 0555 folder is read-only; that
+// user runs its own copy of the program on its own copy of the inputs (issue 21: in a 0700
+// checkout the error was about the scenario, not about the folder this test means).
+TEST(Outputs, ReadOnlyFolderIsFoundBeforeTheRun) {
+  if (::geteuid() == 0 && ft::runShell("command -v setpriv").status != 0)
+    GTEST_SKIP() << "no setpriv";
   ft::TempDir d;
-  fs::permissions(d.path, fs::perms(0755));
+  const Unprivileged u(d);
+  // The user can run the program on its inputs at all (else the checks below prove nothing).
+  const auto ok =
+      ft::runShell(u.as_user + ft::shellQuote(u.bin) + " --headless --quiet --scenario " +
+                   ft::shellQuote(u.scenario) + " --out " + ft::shellQuote("/dev/null/x"));
+  EXPECT_EQ(ok.err.find(u.scenario), std::string::npos) << ok.err;
   const std::string ro = d.file("ro");
   fs::create_directories(ro);
   fs::permissions(ro, fs::perms(0555));
   for (const std::string& out : {ro, ro + "/sub"}) {
-    const auto r =
-        ft::runShell(as_user + ft::shellQuote(ft::forcelabBin()) + " --headless --scenario '" +
-                     defaultScenario() + "' --out '" + out + "'");
+    const auto r = ft::runShell(u.as_user + ft::shellQuote(u.bin) + " --headless --scenario " +
+                                ft::shellQuote(u.scenario) + " --out '" + out + "'");
     EXPECT_EQ(r.status, 2) << out << ": " << r.err;
     EXPECT_NE(r.err.find("this process cannot write in (Permission denied); allowed a writable "
                          "folder"),
