@@ -186,21 +186,35 @@ class Loader {
     return addVisuals(link, T, *sink.visuals, sink.capsule);
   }
 
-  /// Every link hanging off path link `link` (children other than `next`), recursively, lumped
-  /// into `sink` at its URDF zero (T: target <- `link`). Moving joints met are held and named.
+  /// Every link hanging off path link `link` (children other than `next`), and every link below
+  /// those, lumped into `sink` at its URDF zero (T: target <- `link`). Moving joints met are held
+  /// and named. Depth first with a stack of its own (a side branch of 30,000 fixed links recursed
+  /// as deep and overflowed the stack), in the order the recursion visited them.
   bool addBranches(const urdf::Link& link, const urdf::Link* next, const Iso3& T,
                    const Sink& sink) {
-    for (const auto& child : link.child_links) {
-      if (!child || child.get() == next) continue;
+    struct Visit {
+      const urdf::Link* link;
+      Iso3 T;
+      std::size_t child = 0;  // the next child of `link` to visit
+    };
+    std::vector<Visit> stack{{&link, T, 0}};
+    while (!stack.empty()) {
+      Visit& v = stack.back();
+      if (v.child >= v.link->child_links.size()) {
+        stack.pop_back();
+        continue;
+      }
+      const auto& child = v.link->child_links[v.child++];
+      if (!child || (stack.size() == 1 && child.get() == next)) continue;
       const auto& j = child->parent_joint;
       if (!j) continue;
       if (!finite(j->parent_to_joint_origin_transform))
         return fail("joint '" + j->name + "' <origin>",
                     "found a non-finite number; allowed finite numbers");
       if (j->type != urdf::Joint::FIXED) held_.push_back(j->name);
-      const Iso3 Tc = T * toIso(j->parent_to_joint_origin_transform);
+      const Iso3 Tc = v.T * toIso(j->parent_to_joint_origin_transform);
       if (!addLink(*child, Tc, sink)) return false;
-      if (!addBranches(*child, nullptr, Tc, sink)) return false;
+      stack.push_back(Visit{child.get(), Tc, 0});  // `v` is not used after this
     }
     return true;
   }
@@ -457,12 +471,6 @@ class Loader {
         return std::nullopt;
       }
     }
-    if (sensor_idx == tool_idx && sensor_named && tool_named) {
-      fail("tool frame '" + tool_frame + "'",
-           "found it is the sensor frame itself; allowed a link after the sensor frame");
-      return std::nullopt;
-    }
-
     // Joint types along the path, then the count of moving joints before the sensor, then no
     // moving joint after it.
     int moving = 0;
@@ -739,19 +747,39 @@ class Loader {
   std::string first_missing_;
 };
 
+/// The document's shape before urdfdom sees it: "found ...; allowed ..." or "". TinyXML, under
+/// urdfdom, recurses once per nested element (50,000 nested elements overflow the stack; a URDF
+/// needs 6 levels: robot, link, visual, geometry, box; material, color), and urdfdom's links own
+/// their children, so freeing a chain of 150,000 links recursed as deep: the link count is bounded
+/// before the parse. UTF-16 (which the byte scan would misread) and a second <robot> (of which
+/// urdfdom silently reads the first) are refused by name.
+std::string shapeProblem(std::string_view xml) {
+  const bool bom16 = xml.size() >= 2 && ((xml[0] == '\xFF' && xml[1] == '\xFE') ||
+                                         (xml[0] == '\xFE' && xml[1] == '\xFF'));
+  if (bom16 || xml.substr(0, 4096).find('\0') != std::string_view::npos)
+    return "found UTF-16 text (or NUL bytes); allowed a URDF in UTF-8 (or ASCII), as ROS tools "
+           "write it (iconv -f UTF-16 -t UTF-8 converts it)";
+  const cfg::XmlOutline o = cfg::xmlOutline(xml, kMaxUrdfNesting, "link");
+  if (o.depth > kMaxUrdfNesting)
+    return "found XML elements nested more than " + std::to_string(kMaxUrdfNesting) +
+           " deep; allowed at most " + std::to_string(kMaxUrdfNesting) + " levels (a URDF needs 6)";
+  if (o.counted > kMaxUrdfLinks)
+    return "found " + std::to_string(o.counted) + " <link> elements; allowed at most " +
+           std::to_string(kMaxUrdfLinks) + " (a humanoid has about 100, the Panda 11)";
+  if (o.top_elements > 1)
+    return "found " + std::to_string(o.top_elements) + " elements at the top level (<" +
+           cfg::shorten(o.first_top) + "> and more); allowed one <robot> element per file";
+  return {};
+}
+
 }  // namespace
 
 std::optional<control::ArmDescription> loadArmText(const std::string& xml,
                                                    const std::string& source, const ArmRequest& req,
                                                    std::string& error) {
   try {
-    // TinyXML, under urdfdom, recurses once per nested element: 50,000 nested elements overflow
-    // the stack. A URDF needs 6 levels (robot, link, visual, geometry, box; material, color).
-    const int depth = cfg::xmlNestingDepth(xml, kMaxUrdfNesting);
-    if (depth > kMaxUrdfNesting) {
-      error = source + ": found XML elements nested more than " + std::to_string(kMaxUrdfNesting) +
-              " deep; allowed at most " + std::to_string(kMaxUrdfNesting) +
-              " levels (a URDF needs 6)";
+    if (const std::string why = shapeProblem(xml); !why.empty()) {
+      error = source + ": " + why;
       return std::nullopt;
     }
     urdf::ModelInterfaceSharedPtr model;

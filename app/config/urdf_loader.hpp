@@ -11,7 +11,8 @@
 //   (notice). Two branches with as many revolute joints are an error that asks for a name.
 // - Sensor frame: the link named by the request; unnamed, `ft_sensor` if the URDF has one, else
 //   the last link (the child of the last revolute joint on the path to the tool; notice). Sensor
-//   and tool frame may then be the same link (an end effector of no mass but the contact tip).
+//   and tool frame may be the same link, named or chosen (a flange-mounted sensor with the tool
+//   point at the flange: an end effector of no mass but the contact tip).
 // - The path followed is the one from the root to the tool frame. Fixed joints on it: the fixed
 //   child link is merged into the preceding moving link (mass, centre of mass and inertia composed
 //   with rotation and the parallel-axis theorem: control::merged; visuals kept with their
@@ -41,7 +42,8 @@
 // - The whole file is a tree: no joint whose parent is its own child, no link with two parent
 //   joints, no loop (urdfdom accepts all three).
 // - The file is read as every configuration file is (app/config/validate.hpp: regular files only,
-//   at most kMaxUrdfBytes) and nested at most kMaxUrdfNesting elements deep.
+//   at most kMaxUrdfBytes), UTF-8, one <robot> element, nested at most kMaxUrdfNesting elements
+//   deep and of at most kMaxUrdfLinks links (both checked before urdfdom, which recurses on each).
 #pragma once
 
 #include <memory>
@@ -94,5 +96,7 @@ std::shared_ptr<const control::ArmDescription> loadArmCached(const std::string& 
 /// urdfdom's XML parser, which recurses once per level).
 inline constexpr std::size_t kMaxUrdfBytes = 16u << 20;
 inline constexpr int kMaxUrdfNesting = 32;
+/// The most <link> elements a URDF may have (counted before urdfdom parses it).
+inline constexpr int kMaxUrdfLinks = 1024;
 
 }  // namespace forcelab::app

@@ -347,15 +347,25 @@ int nestingDepth(const std::string& text) {
   return std::max(max_depth, dashes_max);
 }
 
-int xmlNestingDepth(std::string_view text, int stop_at) {
-  int depth = 0, max_depth = 0;
+int xmlNestingDepth(std::string_view text, int stop_at) { return xmlOutline(text, stop_at).depth; }
+
+XmlOutline xmlOutline(std::string_view text, int stop_at, std::string_view counted) {
+  XmlOutline out;
+  int depth = 0;
   std::size_t i = 0;
   const std::size_t n = text.size();
   auto skipPast = [&](std::string_view end) {
     const std::size_t k = text.find(end, i);
     i = k == std::string_view::npos ? n : k + end.size();
   };
-  while (i < n && max_depth <= stop_at) {
+  auto nameAt = [&](std::size_t k) {
+    std::size_t e = k;
+    while (e < n && text[e] != '>' && text[e] != '/' && text[e] != ' ' && text[e] != '\t' &&
+           text[e] != '\n' && text[e] != '\r')
+      ++e;
+    return text.substr(k, e - k);
+  };
+  while (i < n && out.depth <= stop_at) {
     const std::size_t lt = text.find('<', i);
     if (lt == std::string_view::npos) break;
     i = lt + 1;
@@ -370,7 +380,13 @@ int xmlNestingDepth(std::string_view text, int stop_at) {
       depth = std::max(0, depth - 1);
       skipPast(">");
     } else {
-      // A start tag: to its '>' outside quoted attribute values; "/>" closes it at once.
+      // A start tag: its name, then to its '>' outside quoted attribute values; "/>" closes it.
+      const std::string_view name = nameAt(i);
+      if (depth == 0) {
+        if (out.top_elements == 0) out.first_top = std::string(name);
+        ++out.top_elements;
+      }
+      if (!counted.empty() && name == counted) ++out.counted;
       char quote = 0;
       bool self_closing = false;
       while (i < n) {
@@ -384,10 +400,10 @@ int xmlNestingDepth(std::string_view text, int stop_at) {
           break;
         }
       }
-      if (!self_closing) max_depth = std::max(max_depth, ++depth);
+      if (!self_closing) out.depth = std::max(out.depth, ++depth);
     }
   }
-  return max_depth;
+  return out;
 }
 
 }  // namespace cfg

@@ -197,5 +197,16 @@ int nestingDepth(const std::string& text);
 /// past `stop_at` (the caller's limit), so hostile input costs one pass at most.
 int xmlNestingDepth(std::string_view text, int stop_at);
 
+/// What the same one pass finds of an XML document's shape, before a parser sees it: the deepest
+/// nesting, the elements at the top level (and the name of the first), and how many elements of
+/// `counted` (a name, such as "link") there are at any depth.
+struct XmlOutline {
+  int depth = 0;          // counted up to the pass's stop_at, as xmlNestingDepth
+  int top_elements = 0;   // elements at depth 1 (a document has one: the root)
+  std::string first_top;  // the first one's name
+  long long counted = 0;  // elements named `counted`
+};
+XmlOutline xmlOutline(std::string_view text, int stop_at, std::string_view counted = {});
+
 }  // namespace cfg
 }  // namespace forcelab::app

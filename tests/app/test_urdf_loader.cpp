@@ -14,6 +14,7 @@
 
 namespace {
 
+using forcelab::app::kMaxUrdfLinks;
 using forcelab::app::loadArm;
 using forcelab::app::loadArmText;
 using forcelab::control::Iso3;
@@ -315,9 +316,23 @@ TEST(UrdfLoader, ToolFrameNotAfterSensor) {
   std::string e = loadError(Arm{}.xml(), "ft_sensor", "link5");
   EXPECT_NE(e.find("tool frame 'link5'"), std::string::npos) << e;
   EXPECT_NE(e.find("before the sensor frame"), std::string::npos) << e;
-  // Tool frame equal to the sensor frame.
-  e = loadError(Arm{}.xml(), "ft_sensor", "ft_sensor");
-  EXPECT_NE(e.find("sensor frame itself"), std::string::npos) << e;
+}
+
+// Issue 21: one link named as both frames (a flange-mounted sensor with the tool point at the
+// flange) was refused, although the same choice made by default (a KUKA iiwa as it comes) was
+// accepted. Named, it loads as the default does: the tool point at the sensor frame, everything
+// beyond lumped into the arm side, and a contact tip added.
+TEST(UrdfLoader, ToolFrameAtTheSensorFrameWhenNamed) {
+  std::string err;
+  const auto d = loadArmText(Arm{}.xml(), "flange.urdf", "ft_sensor", "ft_sensor", err);
+  ASSERT_TRUE(d) << err;
+  EXPECT_EQ(d->tool_frame, "ft_sensor");
+  // The tool point is the sensor frame's origin (to rounding of the identity transform).
+  EXPECT_LT(d->sensor_to_tool.translation().norm(), 1e-12);
+  const bool tip = std::any_of(d->notices.begin(), d->notices.end(), [](const std::string& n) {
+    return n.find("contact tip") != std::string::npos;
+  });
+  EXPECT_TRUE(tip);
 }
 
 TEST(UrdfLoader, MovingJointAfterSensor) {
@@ -529,6 +544,76 @@ TEST(UrdfLoader, DeeplyNestedXmlRefusedBeforeParsing) {
   EXPECT_EQ(loadError(at_limit).find("nested"), std::string::npos);
 }
 
+/// `n` fixed links of 0.1 kg in a chain hanging off `parent`, as URDF text.
+std::string fixedChain(const std::string& parent, int n) {
+  std::string s;
+  std::string p = parent;
+  for (int i = 0; i < n; ++i) {
+    const std::string l = "bracket" + std::to_string(i);
+    s += "<joint name=\"bj" + std::to_string(i) + "\" type=\"fixed\"><parent link=\"" + p +
+         "\"/><child link=\"" + l + "\"/><origin xyz=\"0 0.001 0\"/></joint><link name=\"" + l +
+         "\"><inertial><mass value=\"0.1\"/><inertia ixx=\"1e-5\" ixy=\"0\" ixz=\"0\" "
+         "iyy=\"1e-5\" iyz=\"0\" izz=\"1e-5\"/></inertial></link>\n";
+    p = l;
+  }
+  return s;
+}
+
+// Issue 21: the Panda with 30,000 fixed links on a side branch overflowed the stack in the
+// loader's recursive lumping, and 150,000 links on the base chain (16.7 MB, under the size limit)
+// overflowed it inside urdfdom, whose links free their children recursively. The link count is
+// bounded before urdfdom parses anything, and the lumping walks with a stack of its own: a side
+// branch of 1,000 fixed links (under the bound) is lumped whole, its 100 kg on link 3.
+TEST(UrdfLoader, LinkCountIsBoundedBeforeParsingAndBranchesLumpWithoutRecursion) {
+  Arm a;
+  a.extra = fixedChain("link3", kMaxUrdfLinks + 1);
+  std::string e = loadError(a.xml());
+  EXPECT_NE(e.find("found " + std::to_string(kMaxUrdfLinks + 1 + 10) + " <link> elements"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("allowed at most " + std::to_string(kMaxUrdfLinks)), std::string::npos) << e;
+  // The issue's 150,000-link file, refused at once.
+  Arm b;
+  b.extra = fixedChain("base_link", 150000);
+  ASSERT_GT(b.xml().size(), 10u << 20);
+  e = loadError(b.xml());
+  EXPECT_NE(e.find("<link> elements"), std::string::npos) << e;
+
+  std::string err;
+  const auto plain = loadArmText(Arm{}.xml(), "plain.urdf", "ft_sensor", "tool_tip", err);
+  ASSERT_TRUE(plain) << err;
+  Arm c;
+  c.extra = fixedChain("link3", 1000);
+  const auto d = loadArmText(c.xml(), "branch.urdf", "ft_sensor", "tool_tip", err);
+  ASSERT_TRUE(d) << err;
+  // 1000 x 0.1 kg, summed in double: exact to rounding (1e-9 kg of 100 kg).
+  EXPECT_NEAR(d->joints[2].inertial.mass - plain->joints[2].inertial.mass, 100.0, 1e-9);
+  EXPECT_EQ(d->joints[3].inertial.mass, plain->joints[3].inertial.mass);
+}
+
+// Issue 21: a UTF-16 URDF was refused as "nested more than 32 deep" (the byte scan saw no tags),
+// and a second <robot> element was accepted (urdfdom reads the first and drops the rest).
+TEST(UrdfLoader, Utf16AndASecondRobotAreRefusedByName) {
+  const std::string x = Arm{}.xml();
+  std::string utf16 = "\xFF\xFE";
+  for (char ch : x) {
+    utf16 += ch;
+    utf16 += '\0';
+  }
+  std::string e = loadError(utf16);
+  EXPECT_NE(e.find("found UTF-16 text"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed a URDF in UTF-8"), std::string::npos) << e;
+  e = loadError(x + "<robot name=\"second\"><link name=\"a\"/></robot>\n");
+  EXPECT_NE(e.find("found 2 elements at the top level (<robot> and more); allowed one <robot>"),
+            std::string::npos)
+      << e;
+  // A UTF-8 byte-order mark is UTF-8: accepted.
+  {
+    std::string err;
+    EXPECT_TRUE(loadArmText("\xEF\xBB\xBF" + x, "bom.urdf", "ft_sensor", "tool_tip", err)) << err;
+  }
+}
+
 TEST(UrdfLoader, XmlDepthSkipsCommentsQuotesAndSelfClosingTags) {
   using forcelab::app::cfg::xmlNestingDepth;
   EXPECT_EQ(
@@ -625,8 +710,8 @@ TEST(UrdfLoader, EveryMessageSaysWhatWasFoundAndWhatIsAllowed) {
   add(Arm{}.xml(), "wrist_ft");
   add(Arm{}.xml(), "ft_sensor", "gripper");
   add(Arm{}.xml(), "ft_sensor", "link5");
-  add(Arm{}.xml(), "ft_sensor", "ft_sensor");
   add(Arm{}.xml(), "link3");
+  add(Arm{}.xml() + "<robot name=\"second\"/>");
   Arm prismatic;
   prismatic.joint_type[2] = "prismatic";
   add(prismatic.xml());
