@@ -17,6 +17,43 @@ double niceStep(double range, int max_ticks) {
   return 10 * mag;
 }
 
+Ticks axisTicks(double lo, double hi, int max_ticks) {
+  Ticks out;
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi >= lo)) return out;
+  out.step = niceStep(hi - lo, std::clamp(max_ticks, 1, kMaxTicks - 1));
+  const double k0 = std::ceil(lo / out.step), k1 = std::floor(hi / out.step);
+  if (!std::isfinite(k0) || !std::isfinite(k1)) return out;
+  // k0..k1 holds at most about max_ticks + 1 multiples; the bounds on ticks and on turns hold
+  // whatever rounding did to them.
+  double k = k0;
+  for (int turn = 0; turn < 4 * kMaxTicks && k <= k1 && out.count < kMaxTicks; ++turn, k += 1) {
+    const double v = k * out.step;
+    if (out.count == 0 || v > out.value[static_cast<std::size_t>(out.count - 1)])
+      out.value[static_cast<std::size_t>(out.count++)] = v;
+    if (k + 1 == k) break;  // k itself no longer advances (|k| >= 2^53): one tick is all
+  }
+  return out;
+}
+
+void fitRange(double& lo, double& hi) {
+  constexpr double kLimit = 1e300;
+  if (!std::isfinite(lo) || !std::isfinite(hi)) {
+    lo = std::isfinite(lo) ? lo : (std::isfinite(hi) ? hi - 1 : -1);
+    hi = std::isfinite(hi) ? hi : lo + 2;
+  }
+  lo = std::clamp(lo, -kLimit, kLimit);
+  hi = std::clamp(hi, -kLimit, kLimit);
+  if (hi < lo) std::swap(lo, hi);
+  // At least a millionth of the magnitude (and 1e-9 absolute): some thousand representable
+  // doubles across a plot, so every pixel maps to a distinct time or value.
+  const double min_span = std::max(1e-9, 1e-6 * std::max(std::abs(lo), std::abs(hi)));
+  if (hi - lo < min_span) {
+    const double mid = lo * 0.5 + hi * 0.5;
+    lo = mid - min_span * 0.5;
+    hi = mid + min_span * 0.5;
+  }
+}
+
 namespace {
 
 /// First index with time >= t (series times are non-decreasing).
@@ -36,6 +73,11 @@ int lowerBound(const PlotSeries& s, double t) {
 bool usable(const PlotSeries& s) { return s.count > 0 && s.time && s.value; }
 
 void formatTick(char* buf, size_t n, double v, double step) {
+  if (std::abs(v) >= 1e6 || step < 1e-6) {
+    // Large numbers (a force of 1e20, a time of 1e17 s) and fine steps: significant digits.
+    std::snprintf(buf, n, "%.6g", v);
+    return;
+  }
   const int decimals = step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
   std::snprintf(buf, n, "%.*f", std::clamp(decimals, 0, 6), std::abs(v) < step * 1e-6 ? 0.0 : v);
 }
@@ -70,8 +112,9 @@ PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotSta
     ImGui::SameLine();
     ImGui::Checkbox("auto y", &st.auto_y);
   }
-  const double t1 = st.paused ? st.paused_end : t_last;
-  const double t0 = t1 - st.window_s;
+  double t1 = st.paused ? st.paused_end : t_last;
+  double t0 = t1 - st.window_s;
+  fitRange(t0, t1);
 
   ImVec2 avail = ImGui::GetContentRegionAvail();
   if (size.x <= 0) size.x = std::max(avail.x + size.x, 50.f);
@@ -102,7 +145,7 @@ PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotSta
     for (const auto& s : series) {
       if (!usable(s) || !s.visible) continue;
       for (int i = std::max(lowerBound(s, t0) - 1, 0); i < s.count; ++i) {
-        const double v = s.value(s.user, i);
+        const double v = std::clamp(s.value(s.user, i), -1e300, 1e300);  // NaN stays NaN
         if (!std::isfinite(v)) continue;
         lo = std::min(lo, v);
         hi = std::max(hi, v);
@@ -118,31 +161,36 @@ PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotSta
     st.y_min = y0;
     st.y_max = y1;
   }
-  if (!(y1 > y0)) y1 = y0 + 1;
+  fitRange(y0, y1);
   out.y0 = y0;
   out.y1 = y1;
-  auto X = [&](double t) { return static_cast<float>(a.x + (t - t0) / (t1 - t0) * (b.x - a.x)); };
-  auto Y = [&](double v) { return static_cast<float>(b.y - (v - y0) / (y1 - y0) * (b.y - a.y)); };
+  // Pixels of a value far outside the range are clipped to a band around the plot (finite, so the
+  // clip rectangle cuts the line where it leaves), never inf or NaN.
+  auto px = [](double p) { return static_cast<float>(std::clamp(p, -1e7, 1e7)); };
+  auto X = [&](double t) { return px(a.x + (t - t0) / (t1 - t0) * (b.x - a.x)); };
+  auto Y = [&](double v) { return px(b.y - (v - y0) / (y1 - y0) * (b.y - a.y)); };
 
   const ImU32 bg = IM_COL32(22, 24, 28, 255), grid = IM_COL32(70, 74, 84, 255),
               axis = IM_COL32(160, 164, 175, 255), text = IM_COL32(200, 204, 214, 255);
   dl->AddRectFilled(a, b, bg);
   char buf[32];
   // Y ticks.
-  const double ys = niceStep(y1 - y0, std::max(2, static_cast<int>((b.y - a.y) / (font * 2.2f))));
-  for (double v = std::ceil(y0 / ys) * ys; v <= y1 + 1e-12; v += ys) {
+  const Ticks yt = axisTicks(y0, y1, std::max(2, static_cast<int>((b.y - a.y) / (font * 2.2f))));
+  for (int k = 0; k < yt.count; ++k) {
+    const double v = yt.value[static_cast<std::size_t>(k)];
     const float y = Y(v);
     dl->AddLine(ImVec2(a.x, y), ImVec2(b.x, y), grid);
-    formatTick(buf, sizeof buf, v, ys);
+    formatTick(buf, sizeof buf, v, yt.step);
     const ImVec2 ts = ImGui::CalcTextSize(buf);
     dl->AddText(ImVec2(a.x - ts.x - 4, y - ts.y * 0.5f), text, buf);
   }
   // Time ticks.
-  const double xs = niceStep(t1 - t0, std::max(2, static_cast<int>((b.x - a.x) / (font * 5))));
-  for (double t = std::ceil(t0 / xs) * xs; t <= t1 + 1e-12; t += xs) {
+  const Ticks xt = axisTicks(t0, t1, std::max(2, static_cast<int>((b.x - a.x) / (font * 5))));
+  for (int k = 0; k < xt.count; ++k) {
+    const double t = xt.value[static_cast<std::size_t>(k)];
     const float x = X(t);
     dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), grid);
-    formatTick(buf, sizeof buf, t, xs);
+    formatTick(buf, sizeof buf, t, xt.step);
     const ImVec2 ts = ImGui::CalcTextSize(buf);
     dl->AddText(ImVec2(x - ts.x * 0.5f, b.y + 2), text, buf);
   }
@@ -203,7 +251,8 @@ PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotSta
       const double t = s.time(s.user, i);
       const double v = s.value(s.user, i);
       if (!std::isfinite(v) || !std::isfinite(t)) continue;
-      const int c = static_cast<int>(std::floor((t - t0) / (t1 - t0) * columns));
+      const int c = static_cast<int>(
+          std::clamp(std::floor((t - t0) / (t1 - t0) * columns), -1.0, columns + 1.0));
       if (c != col) {
         flush();
         col = c;

@@ -4,6 +4,7 @@
 
 #include <imgui.h>
 
+#include <array>
 #include <span>
 
 namespace forcelab::ui {
@@ -53,6 +54,25 @@ struct PlotFrame {
 
 /// "Nice" tick step (1, 2 or 5 times a power of ten) giving at most about `max_ticks` ticks.
 double niceStep(double range, int max_ticks);
+
+/// The most ticks an axis gets, whatever its data.
+inline constexpr int kMaxTicks = 64;
+
+/// An axis's ticks over [lo, hi]: the multiples k * step of niceStep(hi - lo, max_ticks) inside
+/// it, each computed as a product (adding steps stops advancing once the step is lost to rounding:
+/// at 1e17, adding 0.5 adds nothing), at most kMaxTicks, and a value equal to the previous one (a
+/// step below the numbers' resolution) only once. None for a range that is not finite.
+struct Ticks {
+  double step = 1;
+  int count = 0;
+  std::array<double, kMaxTicks> value{};
+};
+Ticks axisTicks(double lo, double hi, int max_ticks);
+
+/// Makes [lo, hi] a range a plot can map to pixels: finite, within +-1e300 (so hi - lo is
+/// finite), and wider than the numbers' resolution there (a single value, or a window of 5 s at
+/// t = 1e17 where doubles are 16 apart, widens around its middle).
+void fitRange(double& lo, double& hi);
 
 /// Draws the plot in a child region of `size` (negative: fill available space), with a small
 /// toolbar (window, pause, auto-y) when `toolbar` is true.

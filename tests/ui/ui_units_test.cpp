@@ -89,6 +89,68 @@ TEST(Plot, NiceStepsAreOneTwoFiveTimesAPowerOfTen) {
   EXPECT_DOUBLE_EQ(niceStep(0, 5), 1);  // degenerate range: a usable step, not 0 or NaN
 }
 
+// Ticks are multiples of the step, each k * step: at ordinary magnitudes exactly the grid the
+// plots always drew (0, 2, 4 ... 10 over [0, 10] with about 5 ticks asked).
+TEST(Plot, TicksAreMultiplesOfTheStepWithinTheRange) {
+  const Ticks t = axisTicks(0, 10, 5);
+  EXPECT_DOUBLE_EQ(t.step, 2);
+  ASSERT_EQ(t.count, 6);
+  for (int k = 0; k < t.count; ++k) EXPECT_DOUBLE_EQ(t.value[static_cast<std::size_t>(k)], 2 * k);
+  EXPECT_EQ(axisTicks(1, 0, 5).count, 0);  // an empty range has none
+  EXPECT_EQ(axisTicks(0, HUGE_VAL, 5).count, 0);
+  EXPECT_EQ(axisTicks(NAN, 1, 5).count, 0);
+}
+
+// Issue 21: at t = 1e17 (or forces of 1e20) adding the step to the last tick gave the same number
+// again, and the old loop added grid lines until memory ran out. Every range ends with at most
+// kMaxTicks ticks, strictly increasing; these ranges are the issue's and the extremes of double.
+TEST(Plot, TicksEndAtAnyMagnitude) {
+  struct Case {
+    double lo, hi;
+  };
+  for (const Case c : std::initializer_list<Case>{{1e17 - 5, 1e17},
+                                                  {1e20, 1e20},
+                                                  {1e20, 1e20 + 1e5},
+                                                  {-1e300, 1e300},
+                                                  {9007199254740992.0, 9007199254740996.0},
+                                                  {1e-300, 2e-300},
+                                                  {-1e308, -1e308},
+                                                  {0, 1e308}}) {
+    const Ticks t = axisTicks(c.lo, c.hi, 10);
+    EXPECT_LE(t.count, kMaxTicks) << c.lo << " " << c.hi;
+    for (int k = 1; k < t.count; ++k)
+      EXPECT_GT(t.value[static_cast<std::size_t>(k)], t.value[static_cast<std::size_t>(k - 1)])
+          << c.lo << " " << c.hi;
+  }
+}
+
+// A range a plot can map to pixels: finite, ordered, and wide enough that its ends differ at its
+// magnitude (a 5 s window at t = 1e17 is narrower than the 16 s between two doubles there).
+TEST(Plot, RangesAreFittedToWhatPixelsCanShow) {
+  double lo = 1e17 - 5, hi = 1e17;
+  fitRange(lo, hi);
+  EXPECT_GT(hi - lo, 16.0);
+  EXPECT_LE(lo, 1e17 - 5);
+  EXPECT_GE(hi, 1e17);
+  lo = hi = 1e20;  // a single value
+  fitRange(lo, hi);
+  EXPECT_LT(lo, 1e20);
+  EXPECT_GT(hi, 1e20);
+  lo = -HUGE_VAL;
+  hi = NAN;
+  fitRange(lo, hi);
+  EXPECT_TRUE(std::isfinite(lo) && std::isfinite(hi) && hi > lo);
+  lo = -1e308;
+  hi = 1e308;
+  fitRange(lo, hi);
+  EXPECT_TRUE(std::isfinite(hi - lo));
+  lo = 0;  // an ordinary range is left as it is
+  hi = 5;
+  fitRange(lo, hi);
+  EXPECT_EQ(lo, 0);
+  EXPECT_EQ(hi, 5);
+}
+
 TEST(UiModel, TakesWhatTheSnapshotKnows) {
   UiModel m;
   m.active = "integral";
