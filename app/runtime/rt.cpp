@@ -331,8 +331,8 @@ namespace {
 std::atomic<int> g_signal{0}, g_count{0};
 static_assert(std::atomic<int>::is_always_lock_free, "signal flag must be lock-free");
 struct sigaction g_old_int {
-}, g_old_term{};
-bool g_installed = false;
+}, g_old_term{}, g_old_hup{};
+bool g_installed = false, g_hup = false;
 
 extern "C" void onStopSignal(int sig) {
   g_signal.store(sig, std::memory_order_relaxed);
@@ -348,6 +348,11 @@ void install() {
   sa.sa_flags = 0;  // no SA_RESTART: blocking calls in the main loop return EINTR and re-check
   sigaction(SIGINT, &sa, &g_old_int);
   sigaction(SIGTERM, &sa, &g_old_term);
+  // SIGHUP (a closed terminal or SSH session) ends a run as SIGTERM does, unless the program was
+  // started to ignore it (nohup): then it keeps ignoring it, as the user asked.
+  sigaction(SIGHUP, nullptr, &g_old_hup);
+  g_hup = g_old_hup.sa_handler != SIG_IGN;
+  if (g_hup) sigaction(SIGHUP, &sa, nullptr);
   g_installed = true;
 }
 
@@ -355,6 +360,7 @@ void restore() {
   if (!g_installed) return;
   sigaction(SIGINT, &g_old_int, nullptr);
   sigaction(SIGTERM, &g_old_term, nullptr);
+  if (g_hup) sigaction(SIGHUP, &g_old_hup, nullptr);
   g_installed = false;
 }
 
@@ -372,6 +378,8 @@ const char* name(int sig) noexcept {
       return "SIGINT";
     case SIGTERM:
       return "SIGTERM";
+    case SIGHUP:
+      return "SIGHUP";
     default:
       return "a signal";
   }

@@ -147,20 +147,22 @@ class PeriodicThread {
   RtStatus rt_status_;  // written by the thread before rt_ready_ is released
 };
 
-/// SIGINT / SIGTERM: the handler only stores the signal number in an atomic; the program polls.
-/// install() keeps the previous handlers and restore() puts them back. The program installs it
-/// first thing and keeps it to the end (start-up, run and the write of the outputs).
+/// SIGINT / SIGTERM / SIGHUP: the handler only stores the signal number in an atomic; the program
+/// polls. install() keeps the previous handlers and restore() puts them back; a SIGHUP ignored
+/// when the program started (nohup) stays ignored. The program installs it before any library's
+/// initialisation runs (app/main.cpp) and keeps it to the end (start-up, run and the write of the
+/// outputs).
 namespace stop_signals {
 void install();
 void restore();
-/// True once SIGINT or SIGTERM arrived since install() (or clear()).
+/// True once SIGINT, SIGTERM or SIGHUP arrived since install() (or clear()).
 bool requested() noexcept;
 /// The signal that arrived (0 if none).
 int signal() noexcept;
 /// How many arrived since install() (or clear()).
 int count() noexcept;
 void clear() noexcept;
-/// "SIGINT", "SIGTERM" (or "signal N").
+/// "SIGINT", "SIGTERM", "SIGHUP" (or "a signal").
 const char* name(int sig) noexcept;
 
 /// A test hook, for tests that send real signals at a known moment (harmless: without the

@@ -6,6 +6,8 @@
 
 #include <csignal>
 #include <filesystem>
+#include <set>
+#include <sstream>
 
 #include "app/config/scenario.hpp"
 #include "app/runtime/rt.hpp"
@@ -92,7 +94,8 @@ TEST(ProgramSignals, DuringStartUpExitCleanlyWithNothingWritten) {
     const char* name;
   };
   for (const Case c : {Case{"start-up", "TERM", "SIGTERM"}, Case{"start-up", "INT", "SIGINT"},
-                       Case{"power-up", "INT", "SIGINT"}, Case{"power-up", "TERM", "SIGTERM"}}) {
+                       Case{"power-up", "INT", "SIGINT"}, Case{"power-up", "TERM", "SIGTERM"},
+                       Case{"start-up", "HUP", "SIGHUP"}, Case{"power-up", "HUP", "SIGHUP"}}) {
     ft::TempDir d;
     const Signalled s =
         signalAt(c.pause, c.sig,
@@ -149,6 +152,91 @@ TEST(ProgramSignals, PlantStepsStopOnASignal) {
   EXPECT_EQ(sim->world().time(), t1);
   ss::clear();
   ss::restore();
+}
+
+/// Starts `command` in the background (through /bin/sh, so `exec` makes it the shell's child),
+/// waits (at most 30 s) until the shell condition `ready` (which may use $p, the pid) holds, sends
+/// `sig`, and returns the exit status ($? of wait: 128 + N when killed by signal N) and the ms from
+/// the signal to the exit.
+struct Timed {
+  int status = -1;
+  long ms = -1;
+};
+Timed signalWhen(const std::string& command, const std::string& ready, const std::string& sig) {
+  const auto r = ft::runShell(
+      command + " & p=$!\n" + "i=0; until " + ready +
+      "; do sleep 0.01; i=$((i+1)); [ $i -gt 3000 ] && break; done\n" + "t0=$(date +%s%N); kill -" +
+      sig + " $p; wait $p; st=$?; t1=$(date +%s%N)\n" + "echo \"$st $(( (t1 - t0) / 1000000 ))\"");
+  Timed t;
+  std::istringstream in(r.out);
+  in >> t.status >> t.ms;
+  return t;
+}
+
+/// True (as shell) once process $p has a handler for signal `n` (/proc/PID/status, SigCgt).
+std::string catches(int n) {
+  return "{ m=$(awk '/^SigCgt/{print $2}' /proc/$p/status 2>/dev/null); [ -n \"$m\" ] && [ "
+         "$(( (0x$m >> " +
+         std::to_string(n - 1) + ") & 1 )) = 1 ]; }";
+}
+
+// Issue 21: SIGTERM 80 ms after the start (while the libraries initialise and the arm loads)
+// killed the program by the signal (exit 143) in one run of two: the handler was installed in
+// main, after tens of ms of library constructors. It is now installed from the program's own
+// .preinit_array, before any library's constructor: sent the moment the kernel shows the handler
+// (the earliest moment a handler can exist), the signal never kills, 20 times in a row.
+TEST(ProgramSignals, SigtermAtTheFirstMomentNeverKills) {
+  // The mechanism: the program has a .preinit_array (app/main.cpp's one entry, 8 bytes).
+  if (ft::runShell("command -v readelf").status == 0) {
+    const auto elf = ft::runShell("readelf -SW " + ft::shellQuote(ft::forcelabBin()));
+    EXPECT_NE(elf.out.find(".preinit_array"), std::string::npos) << elf.out;
+  }
+  ft::TempDir d;
+  for (int i = 0; i < 20; ++i) {
+    const Timed t = signalWhen(
+        "exec " + ft::shellQuote(ft::forcelabBin()) + " --headless --scenario '" +
+            defaultScenario() + "' --out " + ft::shellQuote(d.file("out")) + " 2>/dev/null",
+        "[ \"$(readlink /proc/$p/exe)\" = " +
+            ft::shellQuote(fs::canonical(ft::forcelabBin()).string()) + " ] && " + catches(SIGTERM),
+        "TERM");
+    // 1: interrupted during start-up, nothing written; 0 if the (short) run got to finish.
+    EXPECT_TRUE(t.status == 1 || t.status == 0) << "run " << i << ": exit " << t.status;
+  }
+}
+
+// Issue 21: SIGHUP (a closed terminal or SSH session) killed a --realtime run with nothing
+// written. It ends the run as SIGTERM does: the outputs of what ran, exit 0, marked interrupted.
+// The run has started once its real-time thread exists (a second task in /proc/PID/task).
+TEST(ProgramSignals, SighupEndsARealtimeRunLikeSigterm) {
+  ft::TempDir d;
+  ft::writeText(d.file("long.yaml"), ft::scenarioText("duration: 60\n"));
+  const Timed t = signalWhen("exec " + ft::shellQuote(ft::forcelabBin()) +
+                                 " --headless --realtime --quiet --scenario " +
+                                 ft::shellQuote(d.file("long.yaml")) + " --out " +
+                                 ft::shellQuote(d.file("out")) + " 2>/dev/null",
+                             "[ $(ls /proc/$p/task 2>/dev/null | wc -l) -ge 2 ]", "HUP");
+  EXPECT_EQ(t.status, 0);
+  const auto summary = ft::readSummary(d.file("out/summary.json"));
+  EXPECT_EQ(summary["interrupted"], true);
+  EXPECT_GT(ft::readLog(d.file("out/log.csv")).rows, 0u);
+  // Within the second the README promises (the write of a short log included).
+  EXPECT_LT(t.ms, 1000);
+}
+
+// A program started to ignore SIGHUP (nohup) keeps ignoring it, as the user asked; SIGTERM still
+// ends it.
+TEST(ProgramSignals, SighupIgnoredUnderNohupStaysIgnored) {
+  ft::TempDir d;
+  ft::writeText(d.file("long.yaml"), ft::scenarioText("duration: 60\n"));
+  const auto r = ft::runShell(
+      "trap '' HUP; " + ft::shellQuote(ft::forcelabBin()) + " --headless --realtime --quiet " +
+      "--scenario " + ft::shellQuote(d.file("long.yaml")) + " --out " +
+      ft::shellQuote(d.file("out")) + " 2>/dev/null & p=$!\n" +
+      "i=0; until [ $(ls /proc/$p/task 2>/dev/null | wc -l) -ge 2 ]; do sleep 0.01; "
+      "i=$((i+1)); [ $i -gt 3000 ] && break; done\n" +
+      "kill -HUP $p; sleep 0.5; kill -0 $p && echo alive; kill -TERM $p; wait $p; echo $?");
+  EXPECT_EQ(r.out, "alive\n0\n");
+  EXPECT_EQ(ft::readSummary(d.file("out/summary.json"))["interrupted"], true);
 }
 
 }  // namespace
