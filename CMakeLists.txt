@@ -55,6 +55,8 @@ function(forcelab_include_root layer)
   file(MAKE_DIRECTORY ${_root})
   foreach(d ${ARGN})
     if(NOT EXISTS ${_root}/${d})
+      get_filename_component(_up ${_root}/${d} DIRECTORY)  # "app/config": the root's app/ first
+      file(MAKE_DIRECTORY ${_up})
       file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${d} ${_root}/${d} SYMBOLIC)
     endif()
   endforeach()

@@ -1,12 +1,37 @@
 # app/: the only place that creates threads, reads files and wires the others together. One static
 # library per room; the links state the direction config <- input <- runtime <- output <- front,
 # with analysis (metrics) on runtime and sweep on analysis and output, both below front.
-forcelab_include_root(app control physics ui app)
+#
+# The rooms are ranked, and each sees only itself and the rooms of lower rank (and the layers it
+# stands on: control/ everywhere, physics/ from runtime up, ui/ in front only) through an include
+# root of its own, so an upward include does not even resolve. The architecture test
+# (Architecture.AppRoomsIncludeOnlyRoomsBelowThem) checks the same ranks on every #include.
+set(FORCELAB_APP_RANK_config 0)
+set(FORCELAB_APP_RANK_input 1)
+set(FORCELAB_APP_RANK_runtime 2)
+set(FORCELAB_APP_RANK_output 3)
+set(FORCELAB_APP_RANK_analysis 3)
+set(FORCELAB_APP_RANK_sweep 4)
+set(FORCELAB_APP_RANK_front 5)
 
 function(forcelab_app_library name)
+  set(_rank ${FORCELAB_APP_RANK_${name}})
+  set(_sees control app/${name})
+  foreach(r config input runtime output analysis sweep front)
+    if(FORCELAB_APP_RANK_${r} LESS _rank)
+      list(APPEND _sees app/${r})
+    endif()
+  endforeach()
+  if(_rank GREATER_EQUAL 2)
+    list(APPEND _sees physics)
+  endif()
+  if(name STREQUAL "front")
+    list(APPEND _sees ui)
+  endif()
+  forcelab_include_root(app_${name} ${_sees})
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   add_library(forcelab_app_${name} STATIC ${_src})
-  target_include_directories(forcelab_app_${name} PUBLIC ${FORCELAB_INCLUDE_ROOT_app})
+  target_include_directories(forcelab_app_${name} PUBLIC ${FORCELAB_INCLUDE_ROOT_app_${name}})
   target_link_libraries(forcelab_app_${name} ${ARGN})
 endfunction()
 
