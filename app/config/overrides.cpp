@@ -280,9 +280,14 @@ int overrideFor(const ParseOptions& opt, const std::string& key) {
     return inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 &&
            (inner[outer.size()] == '.' || inner[outer.size()] == '[');
   };
+  // The override of that very key first: "surface=abc" then "surface.damping=20" fails on key
+  // 'surface' while applying the second, and the first is the one to blame (a sweep's bad value
+  // was blamed on the next axis).
+  for (int k = static_cast<int>(opt.overrides.size()) - 1; k >= 0; --k)
+    if (opt.overrides[static_cast<std::size_t>(k)].key == key) return k;
   for (int k = static_cast<int>(opt.overrides.size()) - 1; k >= 0; --k) {
     const std::string& ok = opt.overrides[static_cast<std::size_t>(k)].key;
-    if (ok == key || within(key, ok) || within(ok, key)) return k;
+    if (within(key, ok) || within(ok, key)) return k;
   }
   return -1;
 }

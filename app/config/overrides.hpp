@@ -60,7 +60,7 @@ bool applyOverrides(YAML::Node& root, const ParseOptions& opt, const ListOf& lis
                     ConfigError& err);
 
 /// Which override (index into opt.overrides) an error at scenario key `key` is about: the last
-/// one whose key is `key`, inside it or above it; -1 when none.
+/// one whose key is `key`, else the last inside it or above it; -1 when none.
 int overrideFor(const ParseOptions& opt, const std::string& key);
 
 /// A number as YAML text that reads back to the same double (shortest round-trip form).

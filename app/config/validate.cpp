@@ -47,6 +47,43 @@ std::string oneLine(const std::string& s) {
   return out;
 }
 
+std::string utf8Escaped(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    // The length of a well-formed sequence starting here (Unicode 15, table 3-7), or 0.
+    std::size_t len = 0;
+    auto cont = [&](std::size_t k, unsigned lo = 0x80, unsigned hi = 0xBF) {
+      if (i + k >= s.size()) return false;
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      return c >= lo && c <= hi;
+    };
+    if (b < 0x80) {
+      len = 1;
+    } else if (b >= 0xC2 && b <= 0xDF) {
+      len = cont(1) ? 2 : 0;
+    } else if (b >= 0xE0 && b <= 0xEF) {
+      const unsigned lo = b == 0xE0 ? 0xA0 : 0x80, hi = b == 0xED ? 0x9F : 0xBF;
+      len = cont(1, lo, hi) && cont(2) ? 3 : 0;
+    } else if (b >= 0xF0 && b <= 0xF4) {
+      const unsigned lo = b == 0xF0 ? 0x90 : 0x80, hi = b == 0xF4 ? 0x8F : 0xBF;
+      len = cont(1, lo, hi) && cont(2) && cont(3) ? 4 : 0;
+    }
+    if (len == 0) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", b);
+      out += buf;
+      ++i;
+    } else {
+      out.append(s.substr(i, len));
+      i += len;
+    }
+  }
+  return out;
+}
+
 std::optional<std::string> readConfigFile(const std::string& path, std::size_t max_bytes,
                                           std::string_view what, ConfigError& err) {
   err = ConfigError{};

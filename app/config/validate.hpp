@@ -34,6 +34,12 @@ struct ConfigError {
 /// `s` with control characters escaped (\n, \r, \xNN): messages that quote input stay one line.
 std::string oneLine(const std::string& s);
 
+/// `s` as valid UTF-8: every byte that does not belong to a well-formed UTF-8 sequence (a Latin-1
+/// file name, a truncated sequence, an overlong form, a surrogate) written as the text "\xNN".
+/// Every string that reaches a JSON file goes through it (JSON holds Unicode text only, and
+/// nlohmann::json::dump throws on anything else).
+std::string utf8Escaped(std::string_view s);
+
 /// Reads a whole file that must be a regular file of at most `max_bytes` (checked before reading:
 /// a FIFO, a device such as /dev/zero or a folder is refused without blocking). `what` names the
 /// file's role in messages ("scenario", "gamepad mapping"). On failure: nullopt and `err`.

@@ -5,7 +5,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
+#include <unordered_map>
 
+#include "app/runtime/rt.hpp"
 #include "control/model/paper_signals.hpp"
 
 namespace forcelab::app::sweep {
@@ -129,6 +132,8 @@ bool parseResults(const std::string& text, const std::string& file, Results& out
     return false;
   };
   if (!std::getline(in, line)) return fail(1, "found an empty file; allowed a results.csv");
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a spreadsheet's byte-order mark
+  if (!line.empty() && line.back() == '\r') line.pop_back();
   const std::vector<std::string> head = splitCsv(line);
   std::size_t c = 0;
   while (c < head.size() && head[c] != "seed") out.axis_keys.push_back(head[c++]);
@@ -148,6 +153,10 @@ bool parseResults(const std::string& text, const std::string& file, Results& out
   long n = 1;
   while (std::getline(in, line)) {
     ++n;
+    // A results.csv of 1e7 rows takes seconds: SIGINT or SIGTERM ends the read within 4096 rows.
+    if ((n & 4095) == 0 && stop_signals::requested())
+      return fail(n, "interrupted by " + std::string(stop_signals::name(stop_signals::signal())));
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     const std::vector<std::string> cells = splitCsv(line);
     if (cells.size() != head.size())
@@ -210,11 +219,20 @@ MapData mapData(const Spec& spec, const Results& results) {
   const Axis& ay = spec.axes[yi];
   d.columns = static_cast<int>(ax.values.size());
   d.rows = static_cast<int>(ay.values.size());
-  d.cells.resize(static_cast<std::size_t>(d.columns * d.rows));
-  auto indexOf = [](const Axis& a, const std::string& v) {
-    for (std::size_t i = 0; i < a.values.size(); ++i)
-      if (a.values[i] == v) return static_cast<int>(i);
-    return -1;
+  d.cells.resize(static_cast<std::size_t>(d.columns) * static_cast<std::size_t>(d.rows));
+  // Each axis value's index by hash: a row's cell in O(1), so a map of 1e6 points takes a
+  // fraction of a second (a search per row took minutes). A value written twice keeps its first
+  // index, as the search did.
+  auto indexer = [](const Axis& a) {
+    std::unordered_map<std::string_view, int> idx;
+    idx.reserve(a.values.size());
+    for (std::size_t i = 0; i < a.values.size(); ++i) idx.emplace(a.values[i], static_cast<int>(i));
+    return idx;
+  };
+  const auto x_index = indexer(ax), y_index = indexer(ay);
+  auto indexOf = [](const std::unordered_map<std::string_view, int>& idx, const std::string& v) {
+    const auto it = idx.find(v);
+    return it == idx.end() ? -1 : it->second;
   };
   // Worst first by the colour metric's magnitude (none is the worst), then by class.
   auto magnitude = [&](const ResultRow& r) {
@@ -224,9 +242,10 @@ MapData mapData(const Spec& spec, const Results& results) {
   for (std::size_t i = 0; i < results.rows.size(); ++i) {
     const ResultRow& r = results.rows[i];
     if (xi >= r.values.size() || yi >= r.values.size()) continue;
-    const int col = indexOf(ax, r.values[xi]), row = indexOf(ay, r.values[yi]);
+    const int col = indexOf(x_index, r.values[xi]), row = indexOf(y_index, r.values[yi]);
     if (col < 0 || row < 0) continue;
-    MapCell& cell = d.cells[static_cast<std::size_t>(row * d.columns + col)];
+    MapCell& cell = d.cells[static_cast<std::size_t>(row) * static_cast<std::size_t>(d.columns) +
+                            static_cast<std::size_t>(col)];
     const double mag = magnitude(r);
     if (cell.rows.empty()) {
       cell.worst = i;
@@ -250,14 +269,16 @@ MapData mapData(const Spec& spec, const Results& results) {
 std::string sweepJson(const Spec& spec) {
   nlohmann::ordered_json j;
   std::error_code ec;
-  j["spec"] = std::filesystem::absolute(spec.file, ec).lexically_normal().string();
-  j["scenario"] = spec.scenario_path;
+  // Paths and --set values are bytes (a Latin-1 file name is a legal path): each is written as
+  // UTF-8, bytes that are not UTF-8 as \xNN (app/config/validate.hpp, utf8Escaped).
+  j["spec"] = utf8Escaped(std::filesystem::absolute(spec.file, ec).lexically_normal().string());
+  j["scenario"] = utf8Escaped(spec.scenario_path);
   j["points"] = spec.points();
   std::vector<std::string> sets;
-  for (const auto& o : spec.fixed) sets.push_back(o.raw);
+  for (const auto& o : spec.fixed) sets.push_back(utf8Escaped(o.raw));
   j["set"] = sets;
-  j["spec_text"] = spec.text;
-  return j.dump(2) + "\n";
+  j["spec_text"] = utf8Escaped(spec.text);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 std::optional<SweepDir> openSweep(const std::string& path, ConfigError& err) {
@@ -269,8 +290,9 @@ std::optional<SweepDir> openSweep(const std::string& path, ConfigError& err) {
   if (fs::is_directory(csv, ec)) csv /= "results.csv";
   if (!fs::exists(csv, ec)) {
     err.file = csv.string();
-    err.message = "found no file there; allowed a sweep's results.csv (or its folder), with its "
-                  "sweep.json beside it";
+    err.message =
+        "found no file there; allowed a sweep's results.csv (or its folder), with its "
+        "sweep.json beside it";
     return std::nullopt;
   }
   s.dir = csv.parent_path().string();

@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 #include "app/config/scenario.hpp"
@@ -110,7 +111,23 @@ bool Runner::runAll(const RunOptions& opt, std::vector<PointResult>& results,
   };
   std::vector<std::thread> threads;
   threads.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) threads.emplace_back(worker);
+  std::string why;
+  for (int i = 0; i < n; ++i) {
+    try {
+      threads.emplace_back(worker);
+    } catch (const std::system_error& e) {
+      why = e.what();  // EAGAIN: the process or user may not have more threads
+      break;
+    }
+  }
+  if (threads.empty()) {
+    err = "cannot start a worker thread (" + why +
+          "): the process may start no more threads (ulimit -u, a container's pid limit)";
+    return false;
+  }
+  if (static_cast<int>(threads.size()) < n && opt.notice)
+    opt.notice("started " + std::to_string(threads.size()) + " of " + std::to_string(n) +
+               " worker threads (" + why + "); the sweep runs on those");
   {
     std::unique_lock<std::mutex> lock(mu);
     while (true) {

@@ -35,6 +35,8 @@ struct RunOptions {
   std::size_t shard = 0, shards = 1;  // run the points whose index mod shards is shard
   std::string logs_dir;               // non-empty: write each run's log there as INDEX.csv
   std::function<void(const Progress&)> progress;  // called on the calling thread
+  /// Called on the calling thread with a line to tell the user (fewer workers than asked).
+  std::function<void(const std::string&)> notice;
   double progress_period_s = 0.5;
 };
 
@@ -48,7 +50,9 @@ class Runner {
   [[nodiscard]] PointResult run(std::size_t index, const std::string& logs_dir = {}) const;
   /// The points of the shard, spread over the workers; results in index order. False when it
   /// stopped early: SIGINT or SIGTERM arrived (app::stop_signals; `err` empty), or a log could not
-  /// be written (`err`).
+  /// be written, or not one worker thread could be started (`err`). When only some could (a
+  /// process limit: ulimit -u, a container's or Slurm's pid limit) the sweep runs on those, and
+  /// `opt.notice` says so.
   bool runAll(const RunOptions& opt, std::vector<PointResult>& results, std::string& err) const;
 
   [[nodiscard]] const std::vector<int>& metricAxes() const { return metric_axes_; }

@@ -7,6 +7,7 @@
 
 #include "app/analysis/metrics.hpp"
 #include "app/config/scenario.hpp"
+#include "app/runtime/rt.hpp"
 
 namespace forcelab::app::sweep {
 
@@ -271,6 +272,46 @@ std::optional<Spec> parseSpec(const std::string& path, const std::string& asset_
   std::optional<std::string> t = readConfigFile(path, 1u << 20, "sweep spec", err);
   if (!t) return std::nullopt;
   return parseSpecText(*t, path, asset_dir, err, resolve_scenario);
+}
+
+}  // namespace forcelab::app::sweep
+
+namespace forcelab::app::sweep {
+
+std::optional<ConfigError> axisNoneAccepts(const Spec& spec, const std::string& base_text,
+                                           const std::string& asset_dir) {
+  for (std::size_t k = 0; k < spec.axes.size(); ++k) {
+    const Axis& axis = spec.axes[k];
+    std::string first;
+    bool any_ok = false;
+    for (const std::string& v : axis.values) {
+      if (stop_signals::requested()) return std::nullopt;
+      ParseOptions po;
+      po.overrides = spec.fixed;
+      int mine = -1;
+      for (std::size_t j = 0; j < spec.axes.size(); ++j) {
+        if (j == k) mine = static_cast<int>(po.overrides.size());
+        po.overrides.push_back(makeOverride(spec.axes[j].key, j == k ? v : spec.axes[j].values[0]));
+      }
+      ScenarioError e;
+      if (parseScenarioText(base_text, spec.scenario_path, asset_dir, e, po) ||
+          overrideFor(po, e.key) != mine) {
+        any_ok = true;
+        break;
+      }
+      if (first.empty()) first = e.str();
+    }
+    if (!any_ok) {
+      ConfigError ae;
+      ae.file = spec.file;
+      ae.line = axis.line;
+      ae.key = "axes." + axis.key;
+      ae.message = "found no value the scenario accepts (" + first +
+                   "); allowed a scenario key and values valid for it";
+      return ae;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace forcelab::app::sweep

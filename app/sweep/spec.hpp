@@ -76,4 +76,11 @@ std::optional<Spec> parseSpecText(const std::string& text, const std::string& pa
                                   const std::string& asset_dir, ConfigError& err,
                                   bool resolve_scenario = true);
 
+/// The first axis none of whose values the base scenario accepts (with the fixed overrides and the
+/// other axes at their first values): the spec's error, not its points', as one ConfigError naming
+/// the spec's line and the axis. nullopt when every axis has a value that will do (or on SIGINT or
+/// SIGTERM, which the caller sees).
+std::optional<ConfigError> axisNoneAccepts(const Spec& spec, const std::string& base_text,
+                                           const std::string& asset_dir);
+
 }  // namespace forcelab::app::sweep
