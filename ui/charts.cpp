@@ -57,7 +57,16 @@ ImU32 runColor(int i) {
       IM_COL32(255, 140, 0, 255), IM_COL32(0, 190, 255, 255),  IM_COL32(235, 60, 200, 255),
       IM_COL32(90, 220, 60, 255), IM_COL32(250, 230, 40, 255), IM_COL32(150, 110, 255, 255),
       IM_COL32(255, 80, 80, 255), IM_COL32(40, 230, 190, 255)};
-  return kPalette[static_cast<std::size_t>(((i % 8) + 8) % 8)];
+  if (i >= 0 && i < 8) return kPalette[static_cast<std::size_t>(i)];
+  const int k = std::max(i, 0) - 8;
+  // Hues by the golden angle (each new one falls in the largest gap left), offset from the
+  // palette's; saturation and brightness alternate so that neighbours in hue still differ.
+  const double h = std::fmod(0.07 + 0.6180339887498949 * k, 1.0);
+  const float s = k % 2 == 0 ? 0.85f : 0.55f, v = (k / 2) % 2 == 0 ? 1.0f : 0.78f;
+  float r = 0, g = 0, b = 0;
+  ImGui::ColorConvertHSVtoRGB(static_cast<float>(h), s, v, r, g, b);
+  return IM_COL32(static_cast<int>(r * 255 + 0.5f), static_cast<int>(g * 255 + 0.5f),
+                  static_cast<int>(b * 255 + 0.5f), 255);
 }
 ImU32 mezColor(ImU32 run) { return scale(run, 0.5); }
 ImU32 refColor(ImU32 run) { return scale(run, 0.45, 255); }
@@ -68,8 +77,11 @@ void drawCompare(const CompareFigure& f) {
   ImGui::TextColored(ImVec4(0.6f, 0.62f, 0.68f, 1),
                      "per run: TrueForc (bright), MezForc (dark), RefForc (light), N");
   const float font = ImGui::GetFontSize();
+  const int blocks = std::max(1, f.table_blocks);
+  const std::size_t per_block =
+      (f.rows.size() + static_cast<std::size_t>(blocks) - 1) / static_cast<std::size_t>(blocks);
   const float table_h =
-      (static_cast<float>(f.rows.size()) + 1.5f) * (font + ImGui::GetStyle().CellPadding.y * 2 + 1);
+      (static_cast<float>(per_block) + 1.5f) * (font + ImGui::GetStyle().CellPadding.y * 2 + 1);
   const float avail = ImGui::GetContentRegionAvail().y - table_h - font;
   const float plot_h =
       std::max(120.f, avail / static_cast<float>(std::max<size_t>(1, f.plots.size())));
@@ -118,20 +130,29 @@ void drawCompare(const CompareFigure& f) {
     scrollPlot(("##cmp" + std::to_string(p)).c_str(), series, st, ImVec2(-1, plot_h),
                plot.title.c_str(), /*toolbar=*/false);
   }
-  if (!f.columns.empty() && ImGui::BeginTable("##metrics", static_cast<int>(f.columns.size()),
-                                              ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg |
-                                                  ImGuiTableFlags_SizingStretchProp)) {
-    for (const auto& c : f.columns) ImGui::TableSetupColumn(c.c_str());
+  // The table: its rows in `blocks` groups of the columns side by side (block b holds rows
+  // b * per_block ...), within ImGui's 64 columns a table.
+  const std::size_t nc = f.columns.size();
+  if (nc > 0 && nc * static_cast<std::size_t>(blocks) <= 64 &&
+      ImGui::BeginTable(
+          "##metrics", static_cast<int>(nc) * blocks,
+          ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+    for (int b = 0; b < blocks; ++b)
+      for (const auto& c : f.columns) ImGui::TableSetupColumn(c.c_str());
     ImGui::TableHeadersRow();
-    for (std::size_t r = 0; r < f.rows.size(); ++r) {
+    for (std::size_t k = 0; k < per_block; ++k) {
       ImGui::TableNextRow();
-      for (std::size_t c = 0; c < f.rows[r].size() && c < f.columns.size(); ++c) {
-        ImGui::TableSetColumnIndex(static_cast<int>(c));
-        if (c == 0 && r < f.row_colors.size())
-          ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(f.row_colors[r]), "%s",
-                             f.rows[r][c].c_str());
-        else
-          ImGui::TextUnformatted(f.rows[r][c].c_str());
+      for (int b = 0; b < blocks; ++b) {
+        const std::size_t r = static_cast<std::size_t>(b) * per_block + k;
+        if (r >= f.rows.size()) break;
+        for (std::size_t c = 0; c < f.rows[r].size() && c < nc; ++c) {
+          ImGui::TableSetColumnIndex(static_cast<int>(static_cast<std::size_t>(b) * nc + c));
+          if (c == 0 && r < f.row_colors.size())
+            ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(f.row_colors[r]), "%s",
+                               f.rows[r][c].c_str());
+          else
+            ImGui::TextUnformatted(f.rows[r][c].c_str());
+        }
       }
     }
     ImGui::EndTable();

@@ -15,7 +15,9 @@
 
 namespace forcelab::ui {
 
-/// Colour of run i in every figure (a palette of well-separated hues, repeating after eight).
+/// Colour of run i in every figure: a palette of eight well-separated hues, then hues spaced by
+/// the golden angle at alternating saturation and brightness, so no two of the first 64 runs
+/// share a colour.
 ImU32 runColor(int i);
 /// The run's MezForc (its colour, darker) and RefForc (its colour, lighter) lines.
 ImU32 mezColor(ImU32 run);
@@ -39,6 +41,7 @@ struct CompareFigure {
   std::vector<std::string> columns;            // metrics table: header
   std::vector<std::vector<std::string>> rows;  // one row per run and axis
   std::vector<ImU32> row_colors;               // the first cell of each row in its run's colour
+  int table_blocks = 1;  // the table's rows in this many groups of columns, side by side
 };
 /// The figure over the whole display (one ImGui window without decoration).
 void drawCompare(const CompareFigure& f);

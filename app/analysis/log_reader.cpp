@@ -1,12 +1,15 @@
 #include "app/analysis/log_reader.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string_view>
 #include <vector>
 
 #include "app/config/validate.hpp"
+#include "app/runtime/rt.hpp"
 
 namespace forcelab::app::analysis {
 
@@ -58,10 +61,28 @@ bool readLogCsv(const std::string& path, RunSignals& out, std::string& err, bool
   };
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail(0, "", "found no readable file; allowed a forcelab log.csv");
+  return readLogCsv(in, path, out, err, all_signals);
+}
+
+bool readLogCsv(std::istream& in, const std::string& path, RunSignals& out, std::string& err,
+                bool all_signals) {
+  out = RunSignals{};
+  out.all_signals = all_signals;
+  ConfigError ce;
+  auto fail = [&](long line, const std::string& col, const std::string& msg) {
+    ce.file = path;
+    ce.line = static_cast<int>(line);
+    ce.key = col;
+    ce.message = msg;
+    err = ce.str();
+    return false;
+  };
   std::string line;
   if (!std::getline(in, line))
     return fail(1, "", "found an empty file; allowed a forcelab log.csv with a header row");
   if (!line.empty() && line.back() == '\r') line.pop_back();
+  // A spreadsheet's "CSV UTF-8" starts with a byte-order mark: not part of the first name.
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
   std::vector<std::string_view> cells;
   split(line, cells);
   auto find = [&](const std::string& name) -> int {
@@ -105,8 +126,15 @@ bool readLogCsv(const std::string& path, RunSignals& out, std::string& err, bool
 
   LogRow r;
   long lineno = 1;
+  // Names of controllers seen (a log has one per strategy it used; the registry has 13): a bound,
+  // so that a hostile log of a million names costs no million-long search per row.
+  constexpr std::size_t kMaxControllers = 64;
   while (std::getline(in, line)) {
     ++lineno;
+    // A 200 MB log takes a second or two: SIGINT or SIGTERM ends the read within 4096 rows.
+    if ((lineno & 4095) == 0 && stop_signals::requested())
+      return fail(lineno, "",
+                  "interrupted by " + std::string(stop_signals::name(stop_signals::signal())));
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     split(line, cells);
@@ -121,6 +149,10 @@ bool readLogCsv(const std::string& path, RunSignals& out, std::string& err, bool
     };
     r = LogRow{};
     if (!num(cells[static_cast<std::size_t>(t.col)], r.t)) return bad(t);
+    if (!std::isfinite(r.t))
+      return fail(lineno, t.name,
+                  "found '" + cfg::shorten(std::string(cells[static_cast<std::size_t>(t.col)])) +
+                      "'; allowed a finite time (s)");
     for (std::size_t i = 0; i < 6; ++i) {
       if (!num(cells[static_cast<std::size_t>(ref[i].col)], r.sig.ref_forc[i])) return bad(ref[i]);
       if (!num(cells[static_cast<std::size_t>(mez[i].col)], r.sig.mez_forc[i])) return bad(mez[i]);
@@ -147,6 +179,13 @@ bool readLogCsv(const std::string& path, RunSignals& out, std::string& err, bool
         controller_col >= 0 ? cells[static_cast<std::size_t>(controller_col)] : std::string_view();
     const std::string_view safety =
         safety_col >= 0 ? cells[static_cast<std::size_t>(safety_col)] : std::string_view();
+    if (!controller.empty() && out.controllers.size() >= kMaxControllers &&
+        std::find(out.controllers.begin(), out.controllers.end(), controller) ==
+            out.controllers.end())
+      return fail(lineno, "controller",
+                  "found more than " + std::to_string(kMaxControllers) +
+                      " different controller names; allowed a forcelab log.csv (a name per "
+                      "strategy the run used)");
     out.push(r, controller, safety);
   }
   if (out.size() == 0)

@@ -4,6 +4,7 @@
 // present), so a long log costs 84 bytes a row in memory, not its text.
 #pragma once
 
+#include <iosfwd>
 #include <string>
 
 #include "app/analysis/metrics.hpp"
@@ -14,6 +15,9 @@ namespace forcelab::app::analysis {
 /// allowed ..." (a missing file or column, a short row, a value that is not a number).
 /// `all_signals`: also Filter_Forc, Fdot, MezXVel and MezP (the desktop app's reference run).
 bool readLogCsv(const std::string& path, RunSignals& out, std::string& err,
+                bool all_signals = false);
+/// The same from a stream (`path` names it in messages).
+bool readLogCsv(std::istream& in, const std::string& path, RunSignals& out, std::string& err,
                 bool all_signals = false);
 
 }  // namespace forcelab::app::analysis

@@ -12,9 +12,11 @@
 #include "app/config/scenario_keys.hpp"
 #include "app/front/compare.hpp"
 #include "app/front/desktop.hpp"
+#include "app/front/display.hpp"
 #include "app/front/headless.hpp"
 #include "app/front/report.hpp"
 #include "app/front/sweep_cmd.hpp"
+#include "app/input/gamepad.hpp"
 #include "app/input/virtual_pad.hpp"
 #include "app/runtime/rt.hpp"
 #include "control/strategies/strategy.hpp"
@@ -23,56 +25,94 @@ namespace forcelab::app {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: forcelab [--scenario FILE]                      open the desktop app\n"
+std::string logMemory(std::string_view v) {
+  double mb = 0;
+  return cfg::parseDouble(std::string(v), mb) && mb >= 1 && mb <= 65536
+             ? ""
+             : cli::refused(v, "a size in MiB in [1, 65536]");
+}
+
+constexpr cli::Flag kProgramFlags[] = {
+    {"--scenario", "FILE", "scenario (YAML); default assets/scenarios/default.yaml", false,
+     cli::fileName},
+    {"--headless", "", "no window; as fast as possible unless --realtime"},
+    {"--out", "DIR", "output folder (created if missing; checked before the run)", false,
+     cli::folderName},
+    {"--realtime", "", "pace the run by the real-time control thread at the scenario's rates"},
+    {"--screenshot", "FILE.png",
+     "also save the last frame (3-D view and panels) as a PNG (headless:\nrendered offscreen; "
+     "desktop app: the window's last frame on close)",
+     false, cli::pngFile},
+    {"--quiet", "", "(headless) no summary line on stdout at the end, no timing line"},
+    {"--set", "KEY=VALUE",
+     "override a scenario key (repeatable): surface.stiffness=1e5,\ncontroller.type=impedance, "
+     "controller.gains.Kv[2]=150, arm.q0[3]=0.1",
+     true},
+    {"--keep-events", "", "with --set controller.type: keep the original strategy's event gains"},
+    {"--list-controllers", "", "print the strategy catalogue"},
+    {"--list-keys", "", "print the scenario keys as a Markdown table (README)"},
+    {"--version", "", "print the version"},
+    {"--mapping", "FILE",
+     "(desktop app) gamepad and keyboard mapping\n(default assets/mappings/default.yaml)", false,
+     cli::fileName},
+    {"--gamecontrollerdb", "FILE", "(desktop app) SDL community controller mappings to load", false,
+     cli::fileName},
+    {"--virtual-gamepad", "FILE",
+     "(desktop app) play a scripted SDL virtual gamepad (tests, demos)", false, cli::fileName},
+    {"--record-session", "FILE.yaml",
+     "(desktop app) write the session as a scenario when the window\ncloses; replayed headless "
+     "it gives the same log.csv",
+     false, cli::fileName},
+    {"--reference", "LOG.csv",
+     "(desktop app) a run's log as the reference: ghost lines under the\nlive ones in every "
+     "plot, its metrics beside the live run's",
+     false, cli::fileName},
+    {"--sweep-results", "RESULTS.csv",
+     "(desktop app) a sweep's stability map in its own window; a click\non a cell loads that "
+     "point's scenario into the session",
+     false, cli::fileName},
+    {"--play-script", "",
+     "(desktop app) play the scenario's input script from the start (else\nthe session is live "
+     "from the gamepad; the Run panel plays it on request)"},
+    {"--log-memory", "MB",
+     "(desktop app) size of the session's log ring (default: the\nscenario's log.memory_mb, "
+     "256 MiB)",
+     false, logMemory},
+};
+
+constexpr const char* kProgramSynopsis =
+    "forcelab [--scenario FILE]                      open the desktop app\n"
     "       forcelab --headless --scenario FILE --out DIR   run without a window, write\n"
     "                [--realtime] [--screenshot FILE.png]   DIR/log.csv and DIR/summary.json\n"
     "                [--quiet]\n"
     "       forcelab --list-controllers                     every strategy, its gains and ranges\n"
+    "       forcelab --list-keys                            every scenario key and its range\n"
     "       forcelab compare RUN [RUN ...] --out DIR        metrics and forces of runs side by "
     "side\n"
-    "       forcelab --list-keys                            every scenario key and its range\n"
-    "       forcelab --help | --version\n"
-    "\n"
-    "  --scenario FILE     scenario (YAML); default assets/scenarios/default.yaml\n"
-    "  --headless          no window; as fast as possible unless --realtime\n"
-    "  --out DIR           output folder (created if missing; checked before the run)\n"
-    "  --realtime          pace the run by the real-time control thread at the scenario's rates\n"
-    "  --screenshot FILE   also save the last frame (3-D view and panels) as a PNG (headless:\n"
-    "                      rendered offscreen; desktop app: the window's last frame on close)\n"
-    "  --quiet             (headless) no summary line on stdout at the end, no timing line\n"
-    "  --list-controllers  print the strategy catalogue\n"
-    "  --list-keys         print the scenario keys as a Markdown table (README)\n"
-    "  --set KEY=VALUE     override a scenario key (repeatable): surface.stiffness=1e5,\n"
-    "                      controller.type=impedance, controller.gains.Kv[2]=150, arm.q0[3]=0.1\n"
-    "  --keep-events       with --set controller.type: keep the original strategy's event gains\n"
-    "  --mapping FILE      (desktop app) gamepad and keyboard mapping\n"
-    "                      (default assets/mappings/default.yaml)\n"
-    "  --gamecontrollerdb FILE  (desktop app) SDL community controller mappings to load\n"
-    "  --virtual-gamepad FILE   (desktop app) play a scripted SDL virtual gamepad (tests, demos)\n"
-    "  (desktop app) --out DIR  write DIR/log.csv and DIR/summary.json when the window closes\n"
-    "  (desktop app) --record-session FILE.yaml  write the session as a scenario when the\n"
-    "                      window closes; replayed headless it gives the same log.csv\n"
-    "  (desktop app) --reference LOG.csv  a run's log as the reference: ghost lines under the\n"
-    "                      live ones in every plot, its metrics beside the live run's\n"
-    "  (desktop app) --sweep-results RESULTS.csv  a sweep's stability map in its own window;\n"
-    "                      a click on a cell loads that point's scenario into the session\n"
-    "  (desktop app) --play-script  play the scenario's input script from the start (else the\n"
-    "                      session is live from the gamepad; the Run panel plays it on request)\n"
-    "  (desktop app) --log-memory MB  size of the session's log ring (default: the scenario's\n"
-    "                      log.memory_mb, 256 MiB)\n"
-    "\n"
+    "       forcelab sweep SPEC.yaml --out DIR              a parameter sweep and its map\n"
+    "       forcelab sweep --merge SHARD_DIR... --out DIR   a sharded sweep, joined\n"
+    "       forcelab --help | --version                     (and forcelab COMMAND --help)";
+
+constexpr const char* kProgramEpilog =
+    "Every flag that takes a value accepts --flag VALUE and --flag=VALUE.\n"
     "A headless run ends with one line on stdout: controller, simulated and wall time, real-time\n"
     "factor, final force against reference on each force axis, mode switches, contact losses,\n"
     "safety stop, and where the files are.\n"
-    "Exit status: 0 finished (also after SIGINT/SIGTERM during the run, with what was logged),\n"
-    "1 other error (also SIGINT/SIGTERM before the run started: nothing written), 2 invalid\n"
-    "input, 3 a safety stop fired.\n";
+    "Exit status: 0 finished (also after SIGINT/SIGTERM/SIGHUP during the run, with what was\n"
+    "logged), 1 other error (also SIGINT/SIGTERM/SIGHUP before the run started: nothing "
+    "written),\n2 invalid input, 3 a safety stop fired.\n";
 
-int usageError(const std::string& msg) {
-  sayError(msg + " (see forcelab --help)");
-  return 2;
-}
+int runProgram(const cli::Args& a);
+
+constexpr cli::Command kProgram{.name = "",
+                                .mode = "",
+                                .synopsis = kProgramSynopsis,
+                                .positional = "",
+                                .min_positional = 0,
+                                .max_positional = 0,
+                                .flags = kProgramFlags,
+                                .epilog = kProgramEpilog,
+                                .run = runProgram};
 
 /// Standard output is the product of --help, --list-*: a failed write (a closed pipe) is an error.
 int finishStdout() {
@@ -127,155 +167,137 @@ int listControllers() {
   return finishStdout();
 }
 
-/// Signals for the whole life of the program, set before anything else: SIGINT and SIGTERM only
-/// set the stop flag (start-up, run and write each look at it), a closed pipe makes a write fail
-/// with EPIPE instead of killing the program, and a file over the size limit (ulimit -f) fails
-/// with EFBIG instead of SIGXFSZ killing it.
+/// Signals for the whole life of the program, set before anything else: SIGINT, SIGTERM and
+/// SIGHUP only set the stop flag (start-up, run and write each look at it), a closed pipe makes a
+/// write fail with EPIPE instead of killing the program, and a file over the size limit (ulimit
+/// -f) fails with EFBIG instead of SIGXFSZ killing it.
 void programSignals() {
   stop_signals::install();
   std::signal(SIGPIPE, SIG_IGN);
   std::signal(SIGXFSZ, SIG_IGN);
 }
 
-}  // namespace
-
-int runCli(int argc, char** argv) {
-  programSignals();
-  if (argc > 1 && std::strcmp(argv[1], "compare") == 0) return runCompare(argc - 2, argv + 2);
-  if (argc > 1 && std::strcmp(argv[1], "sweep") == 0) return runSweep(argc - 2, argv + 2);
-  Options o;
-  bool list = false, list_keys = false, scenario_given = false;
-  std::string virtual_pad, mapping_file;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string& dst) -> bool {
-      if (i + 1 >= argc || std::strncmp(argv[i + 1], "--", 2) == 0) return false;
-      dst = argv[++i];
-      return true;
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return finishStdout();
-    } else if (a == "--version") {
-      std::printf("forcelab %s\n", FORCELAB_VERSION);
-      return finishStdout();
-    } else if (a == "--list-controllers") {
-      list = true;
-    } else if (a == "--list-keys") {
-      list_keys = true;
-    } else if (a == "--headless") {
-      o.headless = true;
-    } else if (a == "--realtime") {
-      o.realtime = true;
-    } else if (a == "--record-session") {
-      if (!value(o.record_session)) return usageError("--record-session needs a FILE.yaml");
-    } else if (a == "--reference") {
-      if (!value(o.reference)) return usageError("--reference needs a LOG.csv");
-    } else if (a == "--sweep-results") {
-      if (!value(o.sweep_results)) return usageError("--sweep-results needs a results.csv");
-    } else if (a == "--play-script") {
-      o.play_script = true;
-    } else if (a == "--log-memory") {
-      std::string v;
-      if (!value(v)) return usageError("--log-memory needs a size in MiB");
-      char* end = nullptr;
-      o.log_memory_mb = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !(o.log_memory_mb >= 1) ||
-          !(o.log_memory_mb <= 65536))
-        return usageError("--log-memory: found '" + v + "'; allowed a size in MiB in [1, 65536]");
-    } else if (a == "--quiet") {
-      o.quiet = true;
-    } else if (a == "--scenario") {
-      if (!value(o.scenario)) return usageError("--scenario needs a FILE");
-      scenario_given = true;
-    } else if (a == "--out") {
-      if (!value(o.out)) return usageError("--out needs a DIR");
-      if (o.out.empty())
-        return usageError("--out: found an empty folder name; allowed a folder for the outputs");
-    } else if (a == "--mapping") {
-      if (!value(mapping_file)) return usageError("--mapping needs a FILE");
-      MappingError me;
-      auto m = loadMapping(mapping_file, me);
-      if (!m) {
-        sayError(me.str());
-        return 2;
-      }
-      o.mapping = *m;
-    } else if (a == "--virtual-gamepad") {
-      if (!value(virtual_pad)) return usageError("--virtual-gamepad needs a FILE");
-    } else if (a == "--gamecontrollerdb") {
-      if (!value(o.controller_db)) return usageError("--gamecontrollerdb needs a FILE");
-      // SDL would read it later, after the window opened: the same checks as every file now.
-      ConfigError ce;
-      if (!readConfigFile(o.controller_db, kMaxControllerDbBytes,
-                          "game controller mapping database", ce)) {
-        sayError(ce.str());
-        return 2;
-      }
-    } else if (a == "--set") {
-      if (i + 1 >= argc) return usageError("--set needs KEY=VALUE");
-      Override ov;
-      ConfigError ce;
-      if (!parseOverride(argv[++i], ov, ce)) {
-        std::fprintf(stderr, "forcelab: %s\n", ce.str().c_str());
-        return 2;
-      }
-      o.parse.overrides.push_back(ov);
-    } else if (a == "--keep-events") {
-      o.parse.keep_events = true;
-    } else if (a == "--screenshot") {
-      if (!value(o.screenshot)) return usageError("--screenshot needs a FILE.png");
-    } else {
-      return usageError("unknown argument '" + a + "'");
-    }
+/// The flags that print something and exit (--version, --list-*): -1 when none was given.
+int printRequested(const cli::Args& a) {
+  if (a.has("--version")) {
+    std::printf("forcelab %s\n", FORCELAB_VERSION);
+    return finishStdout();
   }
-  if (list) return listControllers();
-  if (list_keys) {
+  if (a.has("--list-controllers")) return listControllers();
+  if (a.has("--list-keys")) {
     std::fputs(scenarioKeyTable().c_str(), stdout);
     return finishStdout();
   }
-  if (!o.headless) {
-    if (o.realtime || o.quiet) return usageError("--realtime and --quiet go with --headless");
-  } else {
-    if (!virtual_pad.empty() || !mapping_file.empty() || !o.controller_db.empty())
-      return usageError(
-          "--virtual-gamepad, --mapping and --gamecontrollerdb go with the desktop app, not "
-          "--headless (a headless run plays the scenario's input script)");
-    if (o.out.empty()) return usageError("--headless needs --out DIR");
-    if (o.play_script || o.log_memory_mb > 0 || !o.record_session.empty() || !o.reference.empty() ||
-        !o.sweep_results.empty())
-      return usageError(
-          "--play-script, --log-memory, --record-session, --reference and --sweep-results go with "
-          "the desktop app "
-          "(a headless run always plays the script and keeps its whole log; forcelab compare "
-          "compares runs)");
-  }
-  if (!o.screenshot.empty()) {
-    const auto ext = std::filesystem::path(o.screenshot).extension().string();
-    if (ext != ".png" && ext != ".PNG") return usageError("--screenshot needs a .png file name");
-  }
-  if (scenario_given && o.scenario.empty())
-    return usageError("--scenario: found an empty file name; allowed a path to a scenario file");
-  if (!scenario_given) o.scenario = std::string(FORCELAB_ASSET_DIR) + "/scenarios/default.yaml";
-  if (!virtual_pad.empty()) {
-    std::string err;
-    o.pad = VirtualPad::load(virtual_pad, err);
-    if (!o.pad) {
-      sayError(err);
-      return 2;
-    }
-  }
+  return -1;
+}
 
+/// The flags that belong to one way of running only: "" when the combination will do.
+std::string modeProblem(const cli::Args& a) {
+  auto any = [&](std::initializer_list<const char*> flags) {
+    std::string s;
+    for (const char* f : flags)
+      if (a.has(f)) s += std::string(s.empty() ? "" : ", ") + f;
+    return s;
+  };
+  if (!a.has("--headless")) {
+    const std::string hl = any({"--realtime", "--quiet"});
+    if (!hl.empty())
+      return hl +
+             ": found without --headless; allowed with --headless only (--realtime and "
+             "--quiet go with --headless)";
+    return {};
+  }
+  const std::string input = any({"--virtual-gamepad", "--mapping", "--gamecontrollerdb"});
+  if (!input.empty())
+    return input +
+           ": found with --headless; allowed --virtual-gamepad, --mapping and --gamecontrollerdb "
+           "go with the desktop app, not --headless (a headless run plays the scenario's input "
+           "script)";
+  const std::string desk =
+      any({"--play-script", "--log-memory", "--record-session", "--reference", "--sweep-results"});
+  if (!desk.empty())
+    return desk +
+           ": found with --headless; allowed --play-script, --log-memory, --record-session, "
+           "--reference and --sweep-results go with the desktop app (a headless run always plays "
+           "the script and keeps its whole log; forcelab compare compares runs)";
+  if (!a.has("--out"))
+    return "--headless: found no --out DIR; allowed --headless --scenario FILE --out DIR";
+  return {};
+}
+
+/// The run's Options from the flags, with the files they name read and checked now (before any
+/// window, before the scenario): 0, or the exit status of a problem already reported.
+int readOptions(const cli::Args& a, Options& o) {
+  o.headless = a.has("--headless");
+  o.realtime = a.has("--realtime");
+  o.quiet = a.has("--quiet");
+  o.play_script = a.has("--play-script");
+  o.out = a.value("--out");
+  o.screenshot = a.value("--screenshot");
+  o.record_session = a.value("--record-session");
+  o.reference = a.value("--reference");
+  o.sweep_results = a.value("--sweep-results");
+  o.controller_db = a.value("--gamecontrollerdb");
+  o.parse.keep_events = a.has("--keep-events");
+  o.scenario = a.has("--scenario") ? a.value("--scenario")
+                                   : std::string(FORCELAB_ASSET_DIR) + "/scenarios/default.yaml";
+  if (a.has("--log-memory")) cfg::parseDouble(a.value("--log-memory"), o.log_memory_mb);
+  for (const std::string& v : a.values("--set")) {
+    Override ov;
+    ConfigError ce;
+    if (!parseOverride(v, ov, ce)) return cli::invalid(a, ce.str());
+    o.parse.overrides.push_back(ov);
+  }
+  if (a.has("--mapping")) {
+    MappingError me;
+    auto m = loadMapping(a.value("--mapping"), me);
+    if (!m) return cli::invalid(a, me.str());
+    o.mapping = *m;
+  }
+  if (!o.controller_db.empty()) {
+    // SDL would read it later, after the window opened: the same checks as every file now.
+    ConfigError ce;
+    if (!readConfigFile(o.controller_db, kMaxControllerDbBytes, "game controller mapping database",
+                        ce))
+      return cli::invalid(a, ce.str());
+  }
+  if (a.has("--virtual-gamepad")) {
+    std::string err;
+    o.pad = VirtualPad::load(a.value("--virtual-gamepad"), err);
+    if (!o.pad) return cli::invalid(a, err);
+  }
+  return 0;
+}
+
+/// forcelab [flags]: the desktop app or a headless run of a scenario.
+int runProgram(const cli::Args& a) {
+  if (const int printed = printRequested(a); printed >= 0) return printed;
+  if (const std::string p = modeProblem(a); !p.empty())
+    return cli::invalid(a, p + " (see forcelab --help)");
+  Options o;
+  if (const int rc = readOptions(a, o); rc != 0) return rc;
   ScenarioError err;
   auto sc = parseScenario(o.scenario, FORCELAB_ASSET_DIR, err, o.parse);
-  if (!sc) {
-    sayError(err.str());
-    return 2;
+  if (!sc) return cli::invalid(a, err.str());
+  // The inputs are checked as with a display (the same exit 2 for a bad file either way); then,
+  // before any window is made, a desktop app without a display ends at once.
+  if (!o.headless) {
+    if (const std::string p = noDisplayProblem(); !p.empty()) return cli::invalid(a, p);
   }
   stop_signals::testPause("start-up");
   if (stop_signals::requested()) return interruptedAtStart();
   if (o.headless) return runHeadless(*sc, o);
   return runDesktop(*sc, o);
+}
+
+}  // namespace
+
+int runCli(int argc, char** argv) {
+  programSignals();
+  // The first whose name (and mode switch) the arguments give; the program itself last.
+  static const cli::Command* const kCommands[] = {&sweepMergeCommand(), &sweepCommand(),
+                                                  &compareCommand(), &kProgram};
+  return cli::dispatch(kCommands, argc, argv);
 }
 
 }  // namespace forcelab::app

@@ -1,9 +1,11 @@
 // forcelab compare RUN... --out DIR.
 #pragma once
 
+#include "app/front/args.hpp"
+
 namespace forcelab::app {
 
-/// Runs `forcelab compare RUN... --out DIR` (argv after "compare"); returns the exit status.
-int runCompare(int argc, char** argv);
+/// `forcelab compare RUN... --out DIR`: its flags, its usage and what runs it.
+const cli::Command& compareCommand();
 
 }  // namespace forcelab::app

@@ -2,12 +2,22 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <mutex>
+#include <system_error>
+#include <thread>
+#include <vector>
 
+#include "app/front/report.hpp"
+#include "app/runtime/rt.hpp"
 #include "control/model/paper_signals.hpp"
 
 #ifdef FORCELAB_HAVE_UI
@@ -17,16 +27,51 @@
 
 namespace forcelab::app {
 
+namespace {
+
+// compare.png: the plots take 760 px, each table row 22 px (ImGui's default font and padding).
+constexpr int kComparePlotsPx = 760, kCompareRowPx = 22, kCompareBlockPx = 1280;
+// A block of more rows than this is split sideways first: about 75 rows, a page of a table.
+constexpr int kCompareReadablePx = 2400;
+
+}  // namespace
+
+std::optional<CompareLayout> compareLayout(std::size_t table_rows) {
+  const int max_blocks = kMaxFigurePixels / kCompareBlockPx;
+  const auto rows = static_cast<long long>(std::max<std::size_t>(table_rows, 1));
+  for (const int limit : {kCompareReadablePx, kMaxFigurePixels}) {
+    for (int b = 1; b <= max_blocks; ++b) {
+      const long long per = (rows + b - 1) / b;
+      const long long h = kComparePlotsPx + kCompareRowPx * per;
+      if (h <= limit)
+        return CompareLayout{b, kCompareBlockPx * b, static_cast<int>(h), static_cast<int>(per)};
+    }
+  }
+  return std::nullopt;
+}
+
+std::size_t maxCompareRows() {
+  return static_cast<std::size_t>(kMaxFigurePixels / kCompareBlockPx) *
+         static_cast<std::size_t>((kMaxFigurePixels - kComparePlotsPx) / kCompareRowPx);
+}
+
+std::string runLabel(std::size_t i) {
+  std::string s;
+  for (std::size_t n = i + 1; n > 0; n = (n - 1) / 26)
+    s.insert(s.begin(), static_cast<char>('A' + (n - 1) % 26));
+  return s;
+}
+
 #ifndef FORCELAB_HAVE_UI
 
-bool renderComparePng(const std::vector<CompareRun>&, std::vector<std::uint8_t>&,
-                      std::string& err) {
-  err = "built without the UI (FORCELAB_BUILD_UI=OFF): no PNG";
+bool renderComparePng(const std::vector<CompareRun>&, std::vector<std::uint8_t>&, FigureError& err,
+                      const std::string&) {
+  err = {FigureError::kNoUi, "built without the UI (FORCELAB_BUILD_UI=OFF): no PNG"};
   return false;
 }
 bool renderMapPng(const sweep::Spec&, const sweep::Results&, std::vector<std::uint8_t>&,
-                  std::string& err) {
-  err = "built without the UI (FORCELAB_BUILD_UI=OFF): no PNG";
+                  FigureError& err, const std::string&) {
+  err = {FigureError::kNoUi, "built without the UI (FORCELAB_BUILD_UI=OFF): no PNG"};
   return false;
 }
 
@@ -42,27 +87,109 @@ std::string num(const std::optional<double>& v, const char* unit = "") {
 }
 
 /// Renders `build` into a w x h frame through OSMesa and encodes it as PNG.
-bool renderPng(int w, int h, const std::function<void()>& build, std::vector<std::uint8_t>& png,
-               std::string& err) {
+bool renderPngNow(int w, int h, const std::function<void()>& build, std::vector<std::uint8_t>& png,
+                  FigureError& fe) {
   ui::OffscreenRenderer off;
-  if (!off.init(w, h, err)) return false;
-  if (!off.renderUi(build, err)) return false;
+  fe = {FigureError::kFailed, ""};
+  if (!off.init(w, h, fe.message)) return false;
+  if (!off.renderUi(build, fe.message)) return false;
   png = ui::encodePng(off.pixels(), off.width(), off.height());
   if (png.empty()) {
-    err = "PNG encoding failed";
+    fe.message = "PNG encoding failed";
     return false;
   }
+  fe = {};
   return true;
+}
+
+/// llvmpipe, OSMesa's rasterizer, starts a thread per core at its first context and then waits
+/// forever for one that could not start: under a process limit (ulimit -u, a container's or
+/// Slurm's pid limit) a figure never finished. When that many threads and the drawing thread
+/// cannot all be started now, it is told to rasterize on the drawing thread (LP_NUM_THREADS=0,
+/// Mesa's own switch), unless the user chose a number. Checked once, before the first figure.
+void fitRasterizerThreadsToTheLimit() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (std::getenv("LP_NUM_THREADS") != nullptr) return;
+    const unsigned want = std::max(1u, std::thread::hardware_concurrency()) + 1;
+    std::mutex mu;
+    std::condition_variable cv;
+    bool go = false;
+    std::vector<std::thread> probe;
+    try {
+      for (unsigned i = 0; i < want; ++i)
+        probe.emplace_back([&] {
+          std::unique_lock<std::mutex> lock(mu);
+          cv.wait(lock, [&] { return go; });
+        });
+    } catch (const std::system_error&) {
+    }
+    const bool all = probe.size() == want;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      go = true;
+    }
+    cv.notify_all();
+    for (auto& t : probe) t.join();
+    if (!all) ::setenv("LP_NUM_THREADS", "0", 0);
+  });
+}
+
+/// renderPngNow on a thread of its own while this thread watches the stop flag. OSMesa's software
+/// rasterizer and the PNG encoder take seconds on a large figure (400 runs: 7680 x 2234 px) and
+/// cannot be interrupted, and nothing has been written yet: so SIGINT or SIGTERM ends the program
+/// there and then, one line and exit 1, as the README promises within a second, instead of after
+/// the drawing. Without a thread to spare (a process limit) it draws on this one.
+bool renderPng(int w, int h, const std::function<void()>& build, std::vector<std::uint8_t>& png,
+               FigureError& fe, const std::string& who, const char* file) {
+  fitRasterizerThreadsToTheLimit();
+  std::atomic<bool> done{false};
+  bool ok = false;
+  std::thread worker;
+  try {
+    worker = std::thread([&] {
+      ok = renderPngNow(w, h, build, png, fe);
+      done.store(true, std::memory_order_release);
+    });
+  } catch (const std::system_error&) {
+    return renderPngNow(w, h, build, png, fe);
+  }
+  while (!done.load(std::memory_order_acquire)) {
+    if (stop_signals::requested()) {
+      sayAs(who, std::string("interrupted by ") + stop_signals::name(stop_signals::signal()) +
+                     " while drawing " + file + "; nothing written");
+      std::_Exit(1);  // the drawing thread is inside OSMesa: no destructor may run under it
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  worker.join();
+  return ok;
 }
 
 }  // namespace
 
 bool renderComparePng(const std::vector<CompareRun>& runs, std::vector<std::uint8_t>& png,
-                      std::string& err) {
+                      FigureError& err, const std::string& who) {
+  std::size_t table_rows = 0;
+  for (const auto& run : runs) table_rows += std::max<std::size_t>(1, run.metrics->axes.size());
+  const std::optional<CompareLayout> layout = compareLayout(table_rows);
+  if (!layout) {
+    err = {FigureError::kTooLarge,
+           "found " + std::to_string(runs.size()) + " runs, " + std::to_string(table_rows) +
+               " rows of the metrics table; allowed at most " + std::to_string(maxCompareRows()) +
+               " rows in compare.png (" + std::to_string(kMaxFigurePixels) +
+               " px a side): compare fewer runs at a time"};
+    return false;
+  }
   ui::CompareFigure fig;
+  fig.table_blocks = layout->blocks;
   fig.title = "forcelab compare:";
-  for (std::size_t r = 0; r < runs.size(); ++r)
-    fig.title += std::string(r ? ", " : " ") + static_cast<char>('A' + r % 26) + " " + runs[r].name;
+  if (runs.size() > 4) {
+    fig.title += " " + std::to_string(runs.size()) + " runs (their names in the table)";
+  } else {
+    for (std::size_t r = 0; r < runs.size(); ++r)
+      fig.title += std::string(r ? ", " : " ") + runLabel(r) + " " + runs[r].name;
+  }
   fig.columns = {"run",           "axis",           "peak_force N",
                  "overshoot %",   "settle_time s",  "steady_error N",
                  "ringing_rms N", "contact_losses", "first_contact s",
@@ -82,15 +209,14 @@ bool renderComparePng(const std::vector<CompareRun>& runs, std::vector<std::uint
         std::string(control::kTaskAxisNames[a]) + (axis < 3 ? " force (N)" : " torque (N m)");
     for (std::size_t r = 0; r < runs.size(); ++r) {
       const analysis::RunSignals& s = *runs[r].signals;
-      plot.traces.push_back(ui::CompareTrace{std::string(1, static_cast<char>('A' + r % 26)),
-                                             ui::runColor(static_cast<int>(r)), s.t, s.ref[a],
-                                             s.mez[a], s.tru[a]});
+      plot.traces.push_back(ui::CompareTrace{runLabel(r), ui::runColor(static_cast<int>(r)), s.t,
+                                             s.ref[a], s.mez[a], s.tru[a]});
     }
     fig.plots.push_back(std::move(plot));
   }
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const analysis::RunMetrics& m = *runs[r].metrics;
-    const std::string label = std::string(1, static_cast<char>('A' + r % 26)) + ": " + runs[r].name;
+    const std::string label = runLabel(r) + ": " + runs[r].name;
     const std::string stop = m.safety_stop ? *m.safety_stop : "-";
     if (m.axes.empty()) {
       fig.rows.push_back({label, "-", "-", "-", "-", "-", "-", std::to_string(m.contact_losses),
@@ -105,9 +231,8 @@ bool renderComparePng(const std::vector<CompareRun>& runs, std::vector<std::uint
       fig.row_colors.push_back(ui::runColor(static_cast<int>(r)));
     }
   }
-  const int h = 760 + 22 * static_cast<int>(fig.rows.size());
   return renderPng(
-      1280, h, [&] { ui::drawCompare(fig); }, png, err);
+      layout->width, layout->height, [&] { ui::drawCompare(fig); }, png, err, who, "compare.png");
 }
 
 namespace {
@@ -192,11 +317,11 @@ ui::MapFigure mapFigureOf(const sweep::Spec& spec, const sweep::Results& results
 }
 
 bool renderMapPng(const sweep::Spec& spec, const sweep::Results& results,
-                  std::vector<std::uint8_t>& png, std::string& err) {
+                  std::vector<std::uint8_t>& png, FigureError& err, const std::string& who) {
   const sweep::MapData map = sweep::mapData(spec, results);
   const ui::MapFigure fig = mapFigureOf(spec, results, map);
   return renderPng(
-      1280, 860, [&] { ui::drawMapWindow(fig); }, png, err);
+      1280, 860, [&] { ui::drawMapWindow(fig); }, png, err, who, "map.png");
 }
 
 #endif

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,14 +24,45 @@ struct CompareRun {
   const analysis::RunMetrics* metrics = nullptr;
 };
 
-/// compare.png: RefForc, MezForc and TrueForc of every run on one time axis per force-controlled
-/// axis, and the metrics table. False with `err` (also when built without the UI).
-bool renderComparePng(const std::vector<CompareRun>& runs, std::vector<std::uint8_t>& png,
-                      std::string& err);
+/// Why a figure was not drawn.
+struct FigureError {
+  enum Kind {
+    kNone,
+    kNoUi,      // built without the UI (FORCELAB_BUILD_UI=OFF): no PNG, not an error of the run
+    kTooLarge,  // the input needs an image over kMaxFigurePixels a side (invalid input)
+    kFailed,    // the renderer or the encoder failed
+  } kind = kNone;
+  std::string message;
+};
 
-/// map.png of a sweep (its spec and results). False with `err` (also when built without the UI).
+/// The largest image forcelab draws, a side (OSMesa's limit here, and more than any screen).
+inline constexpr int kMaxFigurePixels = 8192;
+
+/// compare.png's size: the metrics table (one row per run and axis) in `blocks` groups of
+/// columns side by side, each 1280 px wide, so that many runs make the image wider before they
+/// make it taller than is readable. nullopt when even kMaxFigurePixels a side cannot hold them.
+struct CompareLayout {
+  int blocks = 1, width = 1280, height = 0, rows_per_block = 0;
+};
+std::optional<CompareLayout> compareLayout(std::size_t table_rows);
+/// The most table rows compare.png can hold (a run has one per force-controlled axis).
+std::size_t maxCompareRows();
+
+/// A run's short label in compare.png: A..Z, then AA..ZZ, AAA... (never two runs the same).
+std::string runLabel(std::size_t i);
+
+/// compare.png: RefForc, MezForc and TrueForc of every run on one time axis per force-controlled
+/// axis, and the metrics table. False with `err` (kNoUi when built without the UI, kTooLarge
+/// before anything is drawn when the table would not fit). Drawing a figure watches the stop flag:
+/// on SIGINT or SIGTERM it says "WHO: interrupted by ... while drawing FILE; nothing written" and
+/// ends the program (exit 1) at once (nothing is written before the figures are drawn).
+bool renderComparePng(const std::vector<CompareRun>& runs, std::vector<std::uint8_t>& png,
+                      FigureError& err, const std::string& who = "forcelab");
+
+/// map.png of a sweep (its spec and results). False with `err` (kNoUi without the UI).
 bool renderMapPng(const sweep::Spec& spec, const sweep::Results& results,
-                  std::vector<std::uint8_t>& png, std::string& err);
+                  std::vector<std::uint8_t>& png, FigureError& err,
+                  const std::string& who = "forcelab");
 
 #ifdef FORCELAB_HAVE_UI
 /// The map of a sweep as ui::drawMap draws it: the desktop app draws it in a window, and the

@@ -6,9 +6,11 @@
 
 namespace forcelab::app {
 
-void sayError(const std::string& msg) noexcept {
+void sayError(const std::string& msg) noexcept { sayAs("forcelab", msg); }
+
+void sayAs(const std::string& who, const std::string& msg) noexcept {
   try {
-    const std::string line = "forcelab: " + oneLine(msg) + "\n";
+    const std::string line = who + ": " + oneLine(msg) + "\n";
     std::fwrite(line.data(), 1, line.size(), stderr);
     std::fflush(stderr);
   } catch (...) {

@@ -11,6 +11,8 @@ namespace forcelab::app {
 /// "forcelab: MSG" on stderr. A failed write is ignored: a run's outcome does not depend on
 /// whether anyone reads its stderr.
 void sayError(const std::string& msg) noexcept;
+/// "WHO: MSG" on stderr, escaped to one line as sayError ("forcelab sweep: ...").
+void sayAs(const std::string& who, const std::string& msg) noexcept;
 /// `text` on stdout as it is (the caller's lines), flushed. False when it could not be written.
 bool sayOut(const std::string& text) noexcept;
 /// One number through a printf format with one double conversion ("%.3f").

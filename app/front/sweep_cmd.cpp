@@ -10,14 +10,9 @@
 
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <map>
 #include <nlohmann/json.hpp>
-#include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,6 +23,7 @@
 #include "app/runtime/rt.hpp"
 #include "app/sweep/results.hpp"
 #include "app/sweep/runner.hpp"
+#include "app/sweep/shard.hpp"
 #include "app/sweep/spec.hpp"
 #include "control/model/paper_signals.hpp"
 
@@ -38,57 +34,100 @@ namespace {
 namespace fs = std::filesystem;
 namespace an = analysis;
 
-constexpr const char* kSweepUsage =
-    "usage: forcelab sweep SPEC.yaml --out DIR [--jobs N] [--shard K/N] [--keep-logs]\n"
-    "                      [--set KEY=VALUE ...]\n"
-    "       forcelab sweep --merge SHARD_DIR... --out DIR\n"
-    "       forcelab sweep SPEC.yaml --points\n"
-    "  SPEC.yaml       scenario, seeds, axes and map of the sweep (README, \"Sweeps\")\n"
-    "  --out DIR       DIR/results.csv, DIR/sweep.json, DIR/map.png (a shard: DIR/shard.csv and\n"
-    "                  DIR/shard.json)\n"
-    "  --jobs N        worker threads (default: every core)\n"
-    "  --shard K/N     run only the points whose index mod N is K, and write a shard\n"
-    "  --keep-logs     also write every run's log as DIR/logs/INDEX.csv\n"
-    "  --set KEY=VALUE override a scenario key in every point (before the axes)\n"
-    "  --merge DIR...  join shards into the whole sweep's outputs\n"
-    "  --points        print the number of points and exit\n";
-
-int usage(const std::string& msg) {
-  std::fprintf(stderr, "forcelab sweep: %s (see forcelab sweep --help)\n", msg.c_str());
-  return 2;
-}
-int invalid(const std::string& msg) {
-  std::fprintf(stderr, "forcelab sweep: %s\n", msg.c_str());
-  return 2;
-}
-int failure(const std::string& msg) {
-  std::fprintf(stderr, "forcelab sweep: %s\n", msg.c_str());
-  return 1;
+std::string jobsCheck(std::string_view v) {
+  long long n = 0;
+  return cfg::parseInt(std::string(v), n) && n >= 1 && n <= 4096
+             ? ""
+             : cli::refused(v, "a number of worker threads in 1..4096");
 }
 
-std::string bytesOf(const std::vector<std::uint8_t>& v) {
-  return std::string(reinterpret_cast<const char*>(v.data()), v.size());
+std::string shardCheck(std::string_view v) {
+  return sweep::parseShardArg(std::string(v)) ? ""
+                                              : cli::refused(v, "K/N with 0 <= K < N, such as 0/4");
 }
 
-/// The whole sweep's three files, from its results text (a single run and a merge alike).
-int writeWhole(const sweep::Spec& spec, const std::string& sweep_json, const std::string& results,
+int runSweep(const cli::Args& a);
+int runMerge(const cli::Args& a);
+
+constexpr cli::Flag kSweepFlags[] = {
+    {"--out", "DIR",
+     "DIR/results.csv, DIR/sweep.json, DIR/map.png (a shard: DIR/shard.csv and\nDIR/shard.json)",
+     false, cli::folderName},
+    {"--jobs", "N", "worker threads (default: every core)", false, jobsCheck},
+    {"--shard", "K/N", "run only the points whose index mod N is K, and write a shard", false,
+     shardCheck},
+    {"--keep-logs", "", "also write every run's log as DIR/logs/INDEX.csv"},
+    {"--set", "KEY=VALUE", "override a scenario key in every point (before the axes)", true},
+    {"--points", "", "print the number of points and exit"},
+};
+
+constexpr cli::Command kSweep{
+    .name = "sweep",
+    .mode = "",
+    .synopsis =
+        "forcelab sweep SPEC.yaml --out DIR [--jobs N] [--shard K/N] [--keep-logs]\n"
+        "                      [--set KEY=VALUE ...]\n"
+        "       forcelab sweep SPEC.yaml --points\n"
+        "       forcelab sweep --merge SHARD_DIR... --out DIR   (see sweep --merge --help)\n"
+        "  SPEC.yaml  scenario, seeds, axes and map of the sweep (README, \"Sweeps\")",
+    .positional = "SPEC.yaml",
+    .min_positional = 1,
+    .max_positional = 1,
+    .flags = kSweepFlags,
+    .epilog = "",
+    .run = runSweep};
+
+constexpr cli::Flag kMergeFlags[] = {
+    {"--out", "DIR", "DIR/results.csv, DIR/sweep.json and DIR/map.png of the whole sweep", false,
+     cli::folderName},
+};
+
+constexpr cli::Command kMerge{
+    .name = "sweep",
+    .mode = "--merge",
+    .synopsis =
+        "forcelab sweep --merge SHARD_DIR... --out DIR\n"
+        "  SHARD_DIR  a folder a shard wrote (forcelab sweep --shard K/N), holding\n"
+        "             shard.csv and shard.json; every shard of the sweep once",
+    .positional = "SHARD_DIR",
+    .min_positional = 1,
+    .max_positional = -1,
+    .flags = kMergeFlags,
+    .epilog = "",
+    .run = runMerge};
+
+constexpr std::initializer_list<const char*> kWholeFiles = {"results.csv", "sweep.json", "map.png"};
+constexpr std::initializer_list<const char*> kShardFiles = {"shard.csv", "shard.json"};
+
+std::string interruptedWhile(const char* what) {
+  return std::string("interrupted by ") + stop_signals::name(stop_signals::signal()) + " while " +
+         what + "; nothing written";
+}
+
+/// The whole sweep's three files, from its results text and those rows parsed (a single run and a
+/// merge alike). Everything is drawn before anything is written.
+int writeWhole(const cli::Args& a, const sweep::Spec& spec, const std::string& sweep_json,
+               const std::string& results_text, const sweep::Results& parsed,
                const std::string& out) {
   std::string err;
-  sweep::Results parsed;
-  if (!sweep::parseResults(results, out + "/results.csv", parsed, err)) return failure(err);
   std::vector<std::uint8_t> png;
-  const bool have_png = renderMapPng(spec, parsed, png, err);
-  if (!have_png && err.find("without the UI") == std::string::npos)
-    return failure("map.png: " + err);
-  if (!makeOutputDir(out, err)) return failure(err);
-  if (!writeFileAtomic(out + "/results.csv", results, err) ||
+  FigureError fe;
+  const bool have_png = renderMapPng(spec, parsed, png, fe, a.who());
+  if (!have_png && fe.kind != FigureError::kNoUi)
+    return cli::failure(a, "map.png: " + fe.message + "; nothing written");
+  if (stop_signals::requested()) return cli::failure(a, interruptedWhile("drawing map.png"));
+  if (!makeOutputDir(out, err, kWholeFiles)) return cli::failure(a, err);
+  if (!writeFileAtomic(out + "/results.csv", results_text, err) ||
       !writeFileAtomic(out + "/sweep.json", sweep_json, err))
-    return failure(err);
+    return cli::failure(a, err);
   if (!have_png) {
-    std::fprintf(stderr, "forcelab sweep: map.png not drawn: %s\n", err.c_str());
+    cli::say(a, "map.png not drawn: " + fe.message);
     return 0;
   }
-  if (!writeFileAtomic(out + "/map.png", bytesOf(png), err)) return failure(err);
+  if (!writeFileAtomic(out + "/map.png",
+                       std::string_view(reinterpret_cast<const char*>(png.data()), png.size()),
+                       err))
+    return cli::failure(a, err);
   return 0;
 }
 
@@ -130,244 +169,143 @@ struct ProgressPrinter {
   }
 };
 
-int merge(const std::vector<std::string>& dirs, const std::string& out) {
-  if (dirs.empty()) return usage("--merge needs at least one SHARD_DIR");
-  std::string sweep_json;
-  std::size_t shards = 0;
-  std::set<std::size_t> seen;
-  std::map<std::size_t, std::string> rows;
-  std::string header;
-  for (const std::string& d : dirs) {
-    ConfigError ce;
-    const std::string jpath = (fs::path(d) / "shard.json").string();
-    std::optional<std::string> jt = readConfigFile(jpath, 1u << 22, "shard.json", ce);
-    if (!jt) return invalid(ce.str());
-    const auto j = nlohmann::json::parse(*jt, nullptr, false);
-    if (!j.is_object() || !j.contains("shard") || !j.contains("shards") ||
-        !j.contains("sweep_json") || !j["shard"].is_number_unsigned() ||
-        !j["shards"].is_number_unsigned() || !j["sweep_json"].is_string())
-      return invalid(jpath +
-                     ": found no shard, shards and sweep_json; allowed a shard.json "
-                     "written by forcelab sweep --shard");
-    const auto k = j["shard"].get<std::size_t>(), n = j["shards"].get<std::size_t>();
-    if (sweep_json.empty()) {
-      sweep_json = j["sweep_json"].get<std::string>();
-      shards = n;
-    } else if (j["sweep_json"].get<std::string>() != sweep_json || n != shards) {
-      return invalid(jpath +
-                     ": found a shard of another sweep (spec, --set or shard count "
-                     "differ); allowed the shards of one sweep");
-    }
-    if (!seen.insert(k).second)
-      return invalid(jpath + ": found shard " + std::to_string(k) +
-                     " a second time; allowed "
-                     "each shard once");
-    const std::string cpath = (fs::path(d) / "shard.csv").string();
-    std::optional<std::string> ct = readConfigFile(cpath, std::size_t{1} << 34, "shard.csv", ce);
-    if (!ct) return invalid(ce.str());
-    std::istringstream in(*ct);
-    std::string line;
-    if (!std::getline(in, line) || line.rfind("index,", 0) != 0)
-      return invalid(cpath + ":1: found no 'index' header; allowed a shard.csv");
-    const std::string h = line.substr(6) + "\n";
-    if (header.empty()) header = h;
-    if (h != header) return invalid(cpath + ":1: found another header; allowed one sweep's");
-    long n_line = 1;
-    while (std::getline(in, line)) {
-      ++n_line;
-      const auto comma = line.find(',');
-      long long idx = -1;
-      if (comma == std::string::npos || !cfg::parseInt(line.substr(0, comma), idx) || idx < 0 ||
-          static_cast<std::size_t>(idx) % n != k ||
-          !rows.emplace(idx, line.substr(comma + 1) + "\n").second)
-        return invalid(cpath + ":" + std::to_string(n_line) +
-                       ": found a row that is not one of "
-                       "shard " +
-                       std::to_string(k) + "'s points; allowed its points once each");
-    }
-  }
-  for (std::size_t k = 0; k < shards; ++k)
-    if (!seen.count(k))
-      return invalid("found no shard " + std::to_string(k) + " of " + std::to_string(shards) +
-                     "; allowed every shard of the sweep");
-  const auto j = nlohmann::json::parse(sweep_json, nullptr, false);
+/// A spec read for running: the spec, the base scenario's text and its metric axes.
+struct Loaded {
+  std::optional<sweep::Spec> spec;
+  std::string base_text;
+  std::vector<int> metric_axes;
+};
+
+/// The spec, its base scenario (valid with the fixed overrides: it sizes the metric columns) and
+/// its axes (each must have a value the scenario accepts). 0, or the exit status already reported.
+int loadSweep(const cli::Args& a, Loaded& l) {
   ConfigError ce;
-  auto spec = sweep::parseSpecText(j.value("spec_text", ""), j.value("spec", ""), "", ce, false);
-  if (!spec) return invalid(ce.str());
-  spec->scenario_path = j.value("scenario", "");
-  if (rows.size() != spec->points())
-    return invalid("found " + std::to_string(rows.size()) + " rows in the shards; allowed the " +
-                   std::to_string(spec->points()) + " points of the sweep");
-  std::string results = header;
-  for (const auto& [idx, row] : rows) results += row;
+  l.spec = sweep::parseSpec(a.positional().front(), FORCELAB_ASSET_DIR, ce);
+  if (!l.spec) return cli::invalid(a, ce.str());
+  for (const std::string& v : a.values("--set")) {
+    Override o;
+    if (!parseOverride(v, o, ce)) return cli::invalid(a, ce.str());
+    l.spec->fixed.push_back(o);
+  }
+  std::optional<std::string> text =
+      readConfigFile(l.spec->scenario_path, kMaxScenarioBytes, "scenario", ce);
+  if (!text) return cli::invalid(a, ce.str());
+  l.base_text = std::move(*text);
+  ScenarioError se;
+  ParseOptions fixed;
+  fixed.overrides = l.spec->fixed;
+  auto base = parseScenarioText(l.base_text, l.spec->scenario_path, FORCELAB_ASSET_DIR, se, fixed);
+  if (!base) return cli::invalid(a, se.str());
+  for (int ax = 0; ax < control::kAxes; ++ax)
+    if (base->hybrid.force_axes[static_cast<std::size_t>(ax)]) l.metric_axes.push_back(ax);
+  if (const std::optional<ConfigError> bad =
+          sweep::axisNoneAccepts(*l.spec, l.base_text, FORCELAB_ASSET_DIR))
+    return cli::invalid(a, bad->str());
+  if (stop_signals::requested()) return cli::failure(a, interruptedWhile("checking the axes"));
+  return 0;
+}
+
+/// Runs the points; 0, or the exit status already reported (an interrupt, a log not written, no
+/// worker thread).
+int runPoints(const cli::Args& a, const Loaded& l, const std::string& out,
+              std::vector<sweep::PointResult>& results) {
+  sweep::RunOptions ro;
+  if (a.has("--jobs")) ro.jobs = std::stoi(a.value("--jobs"));
+  if (a.has("--shard")) std::tie(ro.shard, ro.shards) = *sweep::parseShardArg(a.value("--shard"));
+  bool made_logs = false;
+  if (a.has("--keep-logs")) {
+    ro.logs_dir = (fs::path(out) / "logs").string();
+    std::error_code ec;
+    made_logs = fs::create_directories(ro.logs_dir, ec);
+    if (ec)
+      return cli::invalid(a, "--keep-logs: cannot create " + ro.logs_dir + ": " + ec.message());
+  }
+  ProgressPrinter printer;
+  ro.progress = [&printer](const sweep::Progress& p) { printer(p); };
+  ro.notice = [&a](const std::string& n) { cli::say(a, "note: " + n); };
+  const sweep::Runner runner(*l.spec, l.base_text, FORCELAB_ASSET_DIR, l.metric_axes);
   std::string err;
-  if (!checkOutputDir(out, err)) return invalid(err);
-  return writeWhole(*spec, sweep_json, results, out);
+  if (runner.runAll(ro, results, err)) return 0;  // SIGINT/SIGTERM: the program's handler
+  if (!stop_signals::requested()) return cli::failure(a, err);
+  // The logs the finished points wrote (an invalid point has a row but no log).
+  std::size_t logs = 0;
+  std::error_code ec;
+  if (!ro.logs_dir.empty())
+    for (const auto& e : fs::directory_iterator(ro.logs_dir, ec))
+      logs += e.path().extension() == ".csv" ? 1 : 0;
+  if (!ro.logs_dir.empty() && logs == 0 && made_logs) fs::remove(ro.logs_dir, ec);
+  std::string msg = std::string("interrupted by ") + stop_signals::name(stop_signals::signal()) +
+                    ": no results written";
+  if (!ro.logs_dir.empty() && logs > 0)
+    msg += " (the logs of the " + std::to_string(logs) + " points that finished are in " +
+           ro.logs_dir + ")";
+  return cli::failure(a, msg);
+}
+
+/// A shard's two files.
+int writeShard(const cli::Args& a, const Loaded& l, const std::vector<sweep::PointResult>& results,
+               const std::string& out) {
+  const auto [shard, shards] = *sweep::parseShardArg(a.value("--shard"));
+  std::string text = "index," + sweep::resultsHeader(*l.spec, l.metric_axes);
+  for (const auto& r : results) text += std::to_string(r.index) + "," + r.row;
+  std::string err;
+  if (!makeOutputDir(out, err, kShardFiles)) return cli::failure(a, err);
+  if (!writeFileAtomic(out + "/shard.csv", text, err) ||
+      !writeFileAtomic(out + "/shard.json",
+                       sweep::shardJson(shard, shards, sweep::sweepJson(*l.spec)), err))
+    return cli::failure(a, err);
+  return 0;
+}
+
+int runSweep(const cli::Args& a) {
+  const bool points_only = a.has("--points");
+  if (!a.has("--out") && !points_only)
+    return cli::invalid(a,
+                        "found no --out DIR; allowed forcelab sweep SPEC.yaml --out DIR (or "
+                        "--points) (see forcelab sweep --help)");
+  Loaded l;
+  if (const int rc = loadSweep(a, l); rc != 0) return rc;
+  if (points_only) {
+    std::printf("%zu\n", l.spec->points());
+    return 0;
+  }
+  const std::string out = a.value("--out");
+  const bool sharded = a.has("--shard");
+  std::string err;
+  if (!checkOutputDir(out, err, sharded ? kShardFiles : kWholeFiles)) return cli::invalid(a, err);
+  std::vector<sweep::PointResult> results;
+  if (const int rc = runPoints(a, l, out, results); rc != 0) return rc;
+  if (sharded) return writeShard(a, l, results, out);
+  std::string text = sweep::resultsHeader(*l.spec, l.metric_axes);
+  for (const auto& r : results) text += r.row;
+  sweep::Results parsed;
+  if (!sweep::parseResults(text, out + "/results.csv", parsed, err)) {
+    if (stop_signals::requested()) return cli::failure(a, interruptedWhile("writing the results"));
+    return cli::failure(a, "internal: " + err);
+  }
+  return writeWhole(a, *l.spec, sweep::sweepJson(*l.spec), text, parsed, out);
+}
+
+int runMerge(const cli::Args& a) {
+  if (!a.has("--out"))
+    return cli::invalid(a,
+                        "found no --out DIR; allowed forcelab sweep --merge SHARD_DIR... --out DIR "
+                        "(see forcelab sweep --merge --help)");
+  const std::string out = a.value("--out");
+  std::string err;
+  if (!checkOutputDir(out, err, kWholeFiles)) return cli::invalid(a, err);
+  sweep::Merged m;
+  ConfigError ce;
+  if (!sweep::mergeShards(a.positional(), m, ce)) {
+    if (stop_signals::requested()) return cli::failure(a, interruptedWhile("merging the shards"));
+    return cli::invalid(a, ce.str());
+  }
+  return writeWhole(a, m.spec, m.sweep_json, m.results_text, m.results, out);
 }
 
 }  // namespace
 
-int runSweep(int argc, char** argv) {
-  std::string spec_path, out;
-  std::vector<std::string> merge_dirs;
-  bool merging = false, keep_logs = false, points_only = false, sharded = false;
-  int jobs = 0;
-  std::size_t shard = 0, shards = 1;
-  std::vector<Override> sets;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* what) -> const char* {
-      if (i + 1 >= argc) return nullptr;
-      (void)what;
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kSweepUsage, stdout);
-      return 0;
-    } else if (a == "--out") {
-      const char* v = value("DIR");
-      if (!v) return usage("--out needs a DIR");
-      out = v;
-    } else if (a == "--jobs") {
-      const char* v = value("N");
-      long long n = 0;
-      if (!v || !cfg::parseInt(v, n) || n < 1 || n > 4096)
-        return usage("--jobs needs a number of worker threads in 1..4096");
-      jobs = static_cast<int>(n);
-    } else if (a == "--shard") {
-      const char* v = value("K/N");
-      const std::string s = v ? v : "";
-      const auto slash = s.find('/');
-      long long k = -1, n = 0;
-      if (slash == std::string::npos || !cfg::parseInt(s.substr(0, slash), k) ||
-          !cfg::parseInt(s.substr(slash + 1), n) || n < 1 || k < 0 || k >= n)
-        return usage("--shard needs K/N with 0 <= K < N, found '" + s + "'");
-      shard = static_cast<std::size_t>(k);
-      shards = static_cast<std::size_t>(n);
-      sharded = true;
-    } else if (a == "--keep-logs") {
-      keep_logs = true;
-    } else if (a == "--points") {
-      points_only = true;
-    } else if (a == "--set") {
-      const char* v = value("KEY=VALUE");
-      if (!v) return usage("--set needs KEY=VALUE");
-      Override o;
-      ConfigError ce;
-      if (!parseOverride(v, o, ce)) return invalid(ce.str());
-      sets.push_back(o);
-    } else if (a == "--merge") {
-      merging = true;
-    } else if (a.rfind("--", 0) == 0) {
-      return usage("unknown argument '" + a + "'");
-    } else if (merging) {
-      merge_dirs.push_back(a);
-    } else if (spec_path.empty()) {
-      spec_path = a;
-    } else {
-      return usage("a second SPEC '" + a + "'");
-    }
-  }
-  if (merging) {
-    if (!spec_path.empty() || sharded || keep_logs || !sets.empty() || points_only)
-      return usage("--merge takes only SHARD_DIR... and --out DIR");
-    if (out.empty()) return usage("--merge needs --out DIR");
-    return merge(merge_dirs, out);
-  }
-  if (spec_path.empty()) return usage("needs a SPEC.yaml");
-  if (out.empty() && !points_only) return usage("needs --out DIR");
-
-  ConfigError ce;
-  std::optional<sweep::Spec> spec = sweep::parseSpec(spec_path, FORCELAB_ASSET_DIR, ce);
-  if (!spec) return invalid(ce.str());
-  spec->fixed = sets;
-  std::optional<std::string> base_text =
-      readConfigFile(spec->scenario_path, kMaxScenarioBytes, "scenario", ce);
-  if (!base_text) return invalid(ce.str());
-  // The base scenario with the fixed overrides must be valid: it sizes the metric columns.
-  ScenarioError se;
-  ParseOptions fixed;
-  fixed.overrides = sets;
-  auto base = parseScenarioText(*base_text, spec->scenario_path, FORCELAB_ASSET_DIR, se, fixed);
-  if (!base) return invalid(se.str());
-  std::vector<int> metric_axes;
-  for (int a = 0; a < control::kAxes; ++a)
-    if (base->hybrid.force_axes[static_cast<std::size_t>(a)]) metric_axes.push_back(a);
-  // An axis none of whose values the scenario accepts (the other axes at their first values) is
-  // the spec's error, not the points'.
-  for (std::size_t k = 0; k < spec->axes.size(); ++k) {
-    const sweep::Axis& axis = spec->axes[k];
-    std::string first;
-    bool any_ok = false;
-    for (const std::string& v : axis.values) {
-      ParseOptions po = fixed;
-      int mine = -1;
-      for (std::size_t j = 0; j < spec->axes.size(); ++j) {
-        if (j == k) mine = static_cast<int>(po.overrides.size());
-        po.overrides.push_back(
-            makeOverride(spec->axes[j].key, j == k ? v : spec->axes[j].values[0]));
-      }
-      ScenarioError e;
-      if (parseScenarioText(*base_text, spec->scenario_path, FORCELAB_ASSET_DIR, e, po) ||
-          overrideFor(po, e.key) != mine) {
-        any_ok = true;
-        break;
-      }
-      if (first.empty()) first = e.str();
-    }
-    if (!any_ok) {
-      ConfigError ae;
-      ae.file = spec->file;
-      ae.line = axis.line;
-      ae.key = "axes." + axis.key;
-      ae.message = "found no value the scenario accepts (" + first +
-                   "); allowed a scenario key and values valid for it";
-      return invalid(ae.str());
-    }
-  }
-  if (points_only) {
-    std::printf("%zu\n", spec->points());
-    return 0;
-  }
-  std::string err;
-  if (!checkOutputDir(out, err)) return invalid(err);
-  sweep::RunOptions ro;
-  ro.jobs = jobs;
-  ro.shard = shard;
-  ro.shards = shards;
-  if (keep_logs) {
-    ro.logs_dir = (fs::path(out) / "logs").string();
-    std::error_code ec;
-    fs::create_directories(ro.logs_dir, ec);
-    if (ec) return invalid("--keep-logs: cannot create " + ro.logs_dir + ": " + ec.message());
-  }
-  ProgressPrinter printer;
-  ro.progress = [&printer](const sweep::Progress& p) { printer(p); };
-  const sweep::Runner runner(*spec, *base_text, FORCELAB_ASSET_DIR, metric_axes);
-  std::vector<sweep::PointResult> results;
-  const bool complete = runner.runAll(ro, results, err);  // SIGINT/SIGTERM: the program's handler
-  if (!complete) {
-    if (!err.empty()) return failure(err);
-    return failure("interrupted: no results written");
-  }
-  const std::string header = sweep::resultsHeader(*spec, metric_axes);
-  const std::string sweep_json = sweep::sweepJson(*spec);
-  if (!sharded) {
-    std::string text = header;
-    for (const auto& r : results) text += r.row;
-    return writeWhole(*spec, sweep_json, text, out);
-  }
-  std::string text = "index," + header;
-  for (const auto& r : results) text += std::to_string(r.index) + "," + r.row;
-  nlohmann::ordered_json j;
-  j["shard"] = shard;
-  j["shards"] = shards;
-  j["sweep_json"] = sweep_json;
-  if (!makeOutputDir(out, err)) return failure(err);
-  if (!writeFileAtomic(out + "/shard.csv", text, err) ||
-      !writeFileAtomic(out + "/shard.json", j.dump(2) + "\n", err))
-    return failure(err);
-  return 0;
-}
+const cli::Command& sweepCommand() { return kSweep; }
+const cli::Command& sweepMergeCommand() { return kMerge; }
 
 }  // namespace forcelab::app

@@ -1,9 +1,13 @@
 // forcelab sweep SPEC.yaml ..., forcelab sweep --merge SHARD_DIR... --out DIR.
 #pragma once
 
+#include "app/front/args.hpp"
+
 namespace forcelab::app {
 
-/// Runs `forcelab sweep ...` (argv after "sweep"); returns the exit status.
-int runSweep(int argc, char** argv);
+/// `forcelab sweep SPEC.yaml --out DIR [...]` (and --points): its flags, usage and run function.
+const cli::Command& sweepCommand();
+/// `forcelab sweep --merge SHARD_DIR... --out DIR`.
+const cli::Command& sweepMergeCommand();
 
 }  // namespace forcelab::app

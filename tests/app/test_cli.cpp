@@ -250,7 +250,7 @@ TEST(Cli, UnknownFlagWithControlCharactersPrintsOneLine) {
   // A newline and an escape sequence in the argument: quoted escaped, on one line.
   const std::string e = oneLineError(
       ft::runForcelab("\"$(printf '%b' '--frob\\nnicate\\033[31m')\""), "newline flag");
-  EXPECT_NE(e.find("unknown argument '--frob\\nnicate\\x1b[31m'"), std::string::npos) << e;
+  EXPECT_NE(e.find("--frob\\nnicate\\x1b[31m: found an unknown flag"), std::string::npos) << e;
   EXPECT_EQ(e.find('\033'), std::string::npos) << e;
 }
 
@@ -355,6 +355,108 @@ TEST(Headless, PrintsOneSummaryLineUnlessQuiet) {
   ASSERT_EQ(quiet.result.status, 0) << quiet.result.err;
   EXPECT_EQ(quiet.result.out, "");
   EXPECT_EQ(quiet.log.rows, 151u);
+}
+
+// Issue 21's command-line cases (issue 19's one parser): every subcommand accepts --flag=VALUE, and
+// an error names what is allowed: the nearest flag when one is near, else every flag of that
+// subcommand; a missing value, a value for a switch and a flag given twice say so. Each is one
+// line, exit 2, nothing written.
+TEST(Cli, OneParserForEverySubcommandNamesWhatIsAllowed) {
+  ft::TempDir d;
+  const std::string sc = "'" + ft::assetDir() + "/scenarios/default.yaml'";
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"--bogus", "--bogus: found an unknown flag; allowed --scenario, --headless, --out"},
+      {"--scenaro x.yaml",
+       "--scenaro: found an unknown flag; allowed --scenario FILE (the nearest"},
+      {"--headless --scenario " + sc,
+       "--headless: found no --out DIR; allowed --headless --scenario FILE --out DIR"},
+      {"--headless --out " + d.file("o") + " --scenario",
+       "--scenario: found no FILE after it; allowed --scenario FILE or --scenario=FILE"},
+      {"--scenario --headless", "--scenario: found the flag '--headless' where its FILE should be"},
+      {"--headless=yes", "--headless: found the value 'yes' for a flag that takes none"},
+      {"--headless --out a --out b --scenario " + sc, "--out: found it a second time"},
+      {"default.yaml", "(a scenario is given with --scenario default.yaml)"},
+      {"--log-memory=0", "--log-memory: found '0'; allowed a size in MiB in [1, 65536]"},
+      {"--screenshot=x.jpg", "--screenshot: found 'x.jpg'; allowed a file name ending in .png"},
+      {"compare --bogus",
+       "forcelab compare: --bogus: found an unknown flag for forcelab compare; "
+       "allowed --out or --help"},
+      {"compare " + d.file("r"), "found no --out DIR; allowed forcelab compare RUN"},
+      {"sweep", "forcelab sweep: found no SPEC.yaml; allowed forcelab sweep SPEC.yaml --out DIR"},
+      {"sweep a.yaml b.yaml", "'b.yaml': found a second SPEC.yaml"},
+      {"sweep a.yaml --jobs=x", "--jobs: found 'x'; allowed a number of worker threads in 1..4096"},
+      {"sweep a.yaml --shrad 0/2",
+       "--shrad: found an unknown flag for forcelab sweep; allowed "
+       "--shard K/N (the nearest"},
+      {"sweep --merge a --jobs 2",
+       "--jobs: found an unknown flag for forcelab sweep --merge; allowed --out or --help"},
+      {"sweep --merge --out " + d.file("m"), "found no SHARD_DIR; allowed forcelab sweep --merge"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = oneLineError(ft::runForcelab(c.args), c.args);
+    EXPECT_NE(e.find(c.expect), std::string::npos) << c.args << "\n" << e;
+    EXPECT_NE(e.find("--help)"), std::string::npos) << e;  // "(see forcelab ... --help)"
+  }
+  EXPECT_TRUE(fs::is_empty(d.path));
+  // --flag=VALUE runs as --flag VALUE does, byte for byte.
+  const auto a = ft::runForcelab("--headless --quiet --scenario=" + sc + " --set=duration=0.5 " +
+                                 "--out=" + ft::shellQuote(d.file("eq")));
+  const auto b = ft::runForcelab("--headless --quiet --scenario " + sc + " --set duration=0.5 " +
+                                 "--out " + ft::shellQuote(d.file("sp")));
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_EQ(ft::readText(d.file("eq/log.csv")), ft::readText(d.file("sp/log.csv")));
+}
+
+// --help for each subcommand lists that subcommand's flags, from the same table the parser reads.
+TEST(Cli, EverySubcommandHasItsHelp) {
+  struct Case {
+    std::string args;
+    std::vector<std::string> flags;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"--help",
+            {"--scenario FILE", "--headless", "--out DIR", "--set KEY=VALUE", "--log-memory MB",
+             "forcelab compare RUN", "forcelab sweep SPEC.yaml"}},
+           {"compare --help", {"usage: forcelab compare RUN [RUN ...] --out DIR", "--out DIR"}},
+           {"sweep -h",
+            {"usage: forcelab sweep SPEC.yaml", "--jobs N", "--shard K/N", "--keep-logs",
+             "--set KEY=VALUE", "--points"}},
+           {"sweep --merge --help", {"usage: forcelab sweep --merge SHARD_DIR... --out DIR"}}}) {
+    const auto r = ft::runForcelab(c.args);
+    EXPECT_EQ(r.status, 0) << c.args << ": " << r.err;
+    for (const auto& f : c.flags)
+      EXPECT_NE(r.out.find(f), std::string::npos) << c.args << ": " << f;
+  }
+  // The merge's help lists no flag a merge refuses.
+  EXPECT_EQ(ft::runForcelab("sweep --merge --help").out.find("--jobs"), std::string::npos);
+}
+
+// Issue 21: without a display the desktop app printed "XDG_RUNTIME_DIR is invalid or not set" and
+// waited forever (and SIGTERM took 3-5 s). It exits 2 at once with one line saying so and how to
+// run without one; --screenshot without --headless is the desktop app too. `timeout` turns a
+// hang into 124, which fails the test instead of hanging it.
+TEST(Cli, WithoutADisplayTheDesktopAppExitsAtOnce) {
+  for (const std::string& args : {std::string(), std::string("--screenshot x.png"),
+                                  "--scenario '" + ft::assetDir() + "/scenarios/impact.yaml'"}) {
+    const auto r = ft::runShell("env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER timeout 20 " +
+                                ft::shellQuote(ft::forcelabBin()) + " " + args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("found no display"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--headless"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("xvfb-run"), std::string::npos) << r.err;
+  }
+  // A headless run needs no display.
+  ft::TempDir d;
+  const auto h = ft::runShell(
+      "env -u DISPLAY -u WAYLAND_DISPLAY " + ft::shellQuote(ft::forcelabBin()) +
+      " --headless --quiet --scenario '" + ft::assetDir() +
+      "/scenarios/default.yaml' --set duration=0.2 --out " + ft::shellQuote(d.file("o")));
+  EXPECT_EQ(h.status, 0) << h.err;
 }
 
 }  // namespace

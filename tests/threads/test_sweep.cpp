@@ -3,9 +3,11 @@
 // an invalid point reported in its row while the sweep goes on, a point equal to the headless run
 // of the same overrides, the map's pixels, the cell -> scenario API and the spec's errors.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Dense>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <string>
 
@@ -247,6 +249,11 @@ TEST_F(SweepFixture, SpecErrorsExit2WithOneLineAndWriteNothing) {
        "map: {x: duration, y: duration}\n",
        "from > 0 and to > 0 on a log scale"},
       {"scenario: default.yaml\nextra: 1\n", "key 'extra': found an unknown key"},
+      // Issue 21: the bad value of `surface` fails only when the next axis's override is applied
+      // onto it, and was blamed on that next axis.
+      {"scenario: default.yaml\naxes:\n  surface: [abc]\n  surface.damping: [20, 30]\n"
+       "map: {x: surface, y: surface.damping}\n",
+       "key 'axes.surface': found no value the scenario accepts"},
   };
   for (const auto& c : cases) {
     ft::writeText(spec, c.spec);
@@ -275,6 +282,164 @@ TEST_F(SweepFixture, SpecErrorsExit2WithOneLineAndWriteNothing) {
   const auto q = ft::runForcelab("sweep '" + spec + "' --points");
   EXPECT_EQ(q.status, 0) << q.err;
   EXPECT_EQ(q.out, "2\n");
+}
+
+/// shard.json's text with `from` replaced by `to` (once).
+std::string edited(const std::string& text, const std::string& from, const std::string& to) {
+  std::string s = text;
+  const auto k = s.find(from);
+  EXPECT_NE(k, std::string::npos) << from;
+  if (k != std::string::npos) s.replace(k, from.size(), to);
+  return s;
+}
+
+// Issue 21: a shard file is input. "shards": 0 divided by zero (SIGFPE); sweep_json of the wrong
+// type threw "internal error". Each key is validated as a scenario's: FILE: key 'K': found X;
+// allowed Y, exit 2, nothing written. A bad row of shard.csv is blamed on shard.csv and its line,
+// not on the results.csv that was never written.
+TEST_F(SweepFixture, BadShardFilesAreRefusedLikeAScenario) {
+  for (int k = 0; k < 2; ++k) {
+    const auto s = sweep("shards/" + std::to_string(k),
+                         "--jobs 1 --set duration=0.6 --shard " + std::to_string(k) + "/2");
+    ASSERT_EQ(s.status, 0) << s.err;
+  }
+  const std::string good = text("shards/1/shard.json");
+  const std::string json = dir.file("shards/1/shard.json");
+  struct Case {
+    std::string text, expect;
+  };
+  const std::vector<Case> cases = {
+      {edited(good, "\"shards\": 2", "\"shards\": 0"),
+       json + ": key 'shards': found 0; allowed an integer in [1, 10000000]"},
+      {edited(good, "\"shards\": 2", "\"shards\": \"two\""),
+       json + ": key 'shards': found the text 'two'; allowed an integer"},
+      {edited(good, "\"shard\": 1", "\"shard\": 2"),
+       json + ": key 'shard': found 2; allowed an integer in [0, 1] (shards - 1)"},
+      {edited(good, "\"shard\": 1", "\"shard\": -1"), json + ": key 'shard': found -1"},
+      {edited(good, "\"sweep_json\": \"", "\"sweep_json\": 5, \"x\": \""),
+       json + ": key 'x': found an unknown key"},
+      {"{\"shard\": 1, \"shards\": 2, \"sweep_json\": [1]}",
+       json + ": key 'sweep_json': found a list; allowed the text of the whole sweep's sweep.json"},
+      {"{\"shard\": 1, \"shards\": 2, \"sweep_json\": \"{\\\"spec\\\": 1}\"}",
+       json + ": key 'sweep_json.spec': found 1; allowed a text"},
+      {"{\"shard\": 1, \"shards\": 2}", json + ": key 'sweep_json': found no such key"},
+      {"[1, 2]", json + ": found a list; allowed an object of shard, shards and sweep_json"},
+      {"not json", json + ": found text that is not JSON"},
+  };
+  for (const auto& c : cases) {
+    ft::writeText(json, c.text);
+    const auto r = ft::runForcelab("sweep --merge '" + dir.file("shards/0") + "' '" +
+                                   dir.file("shards/1") + "' --out '" + dir.file("merged") + "'");
+    EXPECT_EQ(r.status, 2) << c.text << "\n" << r.err;
+    EXPECT_EQ(r.signal, 0) << c.text;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.text << "\n" << r.err;
+  }
+  ft::writeText(json, good);
+  // A row whose class is not one of the five, in shard 1's second line.
+  const std::string csv = dir.file("shards/1/shard.csv");
+  const std::string rows = text("shards/1/shard.csv");
+  const auto second = rows.find('\n') + 1;
+  std::string bad = rows;
+  for (const char* cls :
+       {",settled,", ",oscillating,", ",contact_lost,", ",safety_stop,", ",invalid,"}) {
+    const auto k = bad.find(cls, second);
+    if (k != std::string::npos && k < bad.find('\n', second)) {
+      bad.replace(k, std::strlen(cls), ",bogus,");
+      break;
+    }
+  }
+  ft::writeText(csv, bad);
+  const auto r = ft::runForcelab("sweep --merge '" + dir.file("shards/0") + "' '" +
+                                 dir.file("shards/1") + "' --out '" + dir.file("merged") + "'");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(csv + ":2: found class 'bogus'"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("results.csv"), std::string::npos) << r.err;
+  ft::writeText(csv, rows);
+  EXPECT_FALSE(fs::exists(dir.file("merged")));
+  const auto ok = ft::runForcelab("sweep --merge '" + dir.file("shards/0") + "' '" +
+                                  dir.file("shards/1") + "' --out '" + dir.file("merged") + "'");
+  EXPECT_EQ(ok.status, 0) << ok.err;
+}
+
+// Issue 21: a sweep whose DIR/results.csv was a folder ran every point, then exited 1. The
+// outputs' names are checked with --out, before the first point (no progress line).
+TEST_F(SweepFixture, AnOutputThatIsAFolderIsFoundBeforeThePoints) {
+  for (const std::string f : {"results.csv", "sweep.json", "map.png"}) {
+    fs::create_directories(dir.file("o-" + f + "/" + f));
+    const auto r =
+        ft::runForcelab("sweep '" + spec + "' --out '" + dir.file("o-" + f) + "' --jobs 1");
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("found a folder at " + dir.file("o-" + f + "/" + f)), std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("points"), std::string::npos) << r.err;
+  }
+  fs::create_directories(dir.file("o-shard/shard.csv"));
+  const auto r = ft::runForcelab("sweep '" + spec + "' --out '" + dir.file("o-shard") +
+                                 "' --jobs 1 --shard 0/2");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("shard.csv; allowed a file"), std::string::npos) << r.err;
+}
+
+// Issue 21: SIGINT with --keep-logs said "no results written" and left DIR/logs/*.csv. It says
+// what it kept: the logs of the points that finished, and how many.
+TEST_F(SweepFixture, KeepLogsInterruptedSaysWhichLogsItKept) {
+  const auto r = ft::runShell(
+      ft::shellQuote(ft::forcelabBin()) + " sweep '" + spec + "' --out '" + dir.file("o") +
+      "' --set duration=2 --jobs 1 --keep-logs 2>" + ft::shellQuote(dir.file("err")) + " & p=$!\n" +
+      "i=0; until [ -n \"$(ls '" + dir.file("o/logs") +
+      "' 2>/dev/null)\" ]; do sleep 0.02; i=$((i+1)); [ $i -gt 3000 ] && break; done\n" +
+      "kill -INT $p; wait $p; echo $?");
+  EXPECT_EQ(r.out, "1\n");
+  const std::string err = text("err");
+  std::size_t logs = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.file("o/logs"))) ++logs;
+  ASSERT_GT(logs, 0u);
+  EXPECT_NE(
+      err.find("interrupted by SIGINT: no results written (the logs of the " +
+               std::to_string(logs) + " points that finished are in " + dir.file("o/logs") + ")"),
+      std::string::npos)
+      << err;
+  EXPECT_FALSE(fs::exists(dir.file("o/results.csv")));
+}
+
+// Issue 21: a sweep aborted ("terminate called without an active exception") when a worker
+// thread could not be created (ulimit -u, a container's or Slurm's pid limit). It runs on the
+// threads that started and says so, or fails with one line when none could. Root is exempt from
+// the limit, so as root the sweep runs as user 65534 (setpriv), on copies of its inputs in a
+// folder that user can read.
+TEST_F(SweepFixture, WorkerThreadsThatCannotStartAreSaidNotFatal) {
+  if (::geteuid() != 0) GTEST_SKIP() << "the limit needs another user than the test's (root)";
+  if (ft::runShell("command -v setpriv && command -v prlimit").status != 0)
+    GTEST_SKIP() << "no setpriv or prlimit (util-linux)";
+  fs::permissions(dir.path, fs::perms(0755));
+  fs::create_directories(dir.file("assets/arms"));
+  fs::copy_file(ft::assetDir() + "/arms/ddarm2.urdf", dir.file("assets/arms/ddarm2.urdf"));
+  fs::copy_file(ft::assetDir() + "/scenarios/default.yaml", dir.file("default.yaml"));
+  fs::create_directories(dir.file("bin"));
+  fs::copy_file(ft::forcelabBin(), dir.file("bin/forcelab"));
+  for (const auto& e : fs::recursive_directory_iterator(dir.path))
+    fs::permissions(e.path(), fs::perms(0755));
+  auto run = [&](int nproc, const std::string& out) {
+    fs::create_directories(dir.file(out));  // a folder user 65534 may write in
+    fs::permissions(dir.file(out), fs::perms(0777));
+    return ft::runShell("prlimit --nproc=" + std::to_string(nproc) +
+                        " setpriv --reuid=65534 --regid=65534 --clear-groups " +
+                        ft::shellQuote(dir.file("bin/forcelab")) + " sweep '" + spec +
+                        "' --set duration=0.6 --jobs 4 --out " + ft::shellQuote(dir.file(out)));
+  };
+  // Two tasks: the program and one worker.
+  const auto some = run(2, "some");
+  EXPECT_EQ(some.status, 0) << some.err;
+  EXPECT_NE(some.err.find("forcelab sweep: note: started 1 of 4 worker threads"), std::string::npos)
+      << some.err;
+  EXPECT_TRUE(fs::exists(dir.file("some/results.csv")));
+  // One task: the program alone.
+  const auto none = run(1, "none");
+  EXPECT_EQ(none.status, 1) << none.err;
+  EXPECT_EQ(std::count(none.err.begin(), none.err.end(), '\n'), 1) << none.err;
+  EXPECT_NE(none.err.find("cannot start a worker thread"), std::string::npos) << none.err;
+  EXPECT_EQ(none.err.find("terminate"), std::string::npos) << none.err;
 }
 
 TEST(SweepSpec, GeneratedValuesAndPointOrder) {
