@@ -2,7 +2,8 @@
 # Builds forcelab and passes every test: the Release build with every test (GUI tests under Xvfb),
 # the Slurm test (a one-node cluster on localhost runs a sharded sweep), the tests again under
 # AddressSanitizer + UndefinedBehaviorSanitizer, the threaded tests under ThreadSanitizer, and the
-# scenario-parser fuzzer for a fixed time from the shipped scenarios.
+# parsers' fuzzers (the scenario's, then each other parser's) for a fixed time from the shipped
+# files.
 # Run scripts/setup.sh first (the README's test command does both).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -93,3 +94,39 @@ if [ "$fuzz_rc" -ne 0 ]; then
 fi
 echo "fuzz: no crash in ${FUZZ_SECONDS} s"
 rm -rf "$artifacts"
+
+step "Fuzzing the other parsers for ${FUZZ_EACH_SECONDS:=30} s each"
+# One target per parser (tests/fuzz/), each from a corpus of the shipped files; the log reader's
+# and the shard's corpora are the outputs of short runs of the program itself. Any artifact (a
+# crash, a sanitizer report, a leak, a timeout or an out-of-memory) fails CI.
+work=$(mktemp -d)
+bin=build-asan/bin
+"$bin/forcelab" --headless --quiet --scenario assets/scenarios/default.yaml --set duration=0.2 \
+  --out "$work/run" >/dev/null
+"$bin/forcelab" sweep tests/sweeps/slurm_small.yaml --set duration=0.1 --shard 0/2 \
+  --out "$work/shard" 2>/dev/null
+seed() {  # seed TARGET FILE...: copies the files into the target's corpus
+  local t=$1
+  shift
+  mkdir -p "$work/corpus-$t"
+  for f in "$@"; do cp "$f" "$work/corpus-$t/$(echo "$f" | tr / _)"; done
+}
+seed urdf assets/arms/*.urdf
+seed mapping assets/mappings/*.yaml
+seed virtual_pad assets/sessions/*.pad
+seed sweep_spec assets/sweeps/*.yaml tests/sweeps/*.yaml
+seed set tests/fuzz/corpus-set/*
+seed log "$work/run/log.csv"
+seed shard "$work/shard/shard.json" "$work/shard/shard.csv"
+for t in urdf mapping virtual_pad sweep_spec set log shard; do
+  mkdir -p "$work/artifacts-$t"
+  if ! (cd build-asan && "./bin/fuzz_$t" -max_total_time="$FUZZ_EACH_SECONDS" -rss_limit_mb=2048 \
+    -max_len=65536 -timeout=10 -artifact_prefix="$work/artifacts-$t/" "$work/corpus-$t") \
+    >"$work/fuzz-$t.log" 2>&1; then
+    tail -n 40 "$work/fuzz-$t.log" >&2
+    echo "fuzz_$t: failed: $(ls "$work/artifacts-$t")" >&2
+    exit 1
+  fi
+  echo "fuzz_$t: $(grep -o 'Done [0-9]* runs' "$work/fuzz-$t.log" || echo done) in ${FUZZ_EACH_SECONDS} s"
+done
+rm -rf "$work"

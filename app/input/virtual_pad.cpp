@@ -28,7 +28,12 @@ std::unique_ptr<VirtualPad> VirtualPad::load(const std::string& path, std::strin
     err = ce.str();
     return nullptr;
   }
-  std::istringstream f(*text);
+  return parse(*text, path, err);
+}
+
+std::unique_ptr<VirtualPad> VirtualPad::parse(const std::string& text, const std::string& path,
+                                              std::string& err) {
+  std::istringstream f(text);
   std::unique_ptr<VirtualPad> pad(new VirtualPad());
   std::string line;
   int n = 0;

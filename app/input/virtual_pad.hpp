@@ -29,6 +29,9 @@ class VirtualPad {
  public:
   /// Parses the file; on error returns nullptr with a one-line message naming file and line.
   static std::unique_ptr<VirtualPad> load(const std::string& path, std::string& err);
+  /// The same from the file's text (`path` names it in messages).
+  static std::unique_ptr<VirtualPad> parse(const std::string& text, const std::string& path,
+                                           std::string& err);
   ~VirtualPad();
   /// Attaches the virtual controller (SDL's joystick subsystem must be initialised).
   bool attach(std::string& err);
