@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "app/analysis/log_reader.hpp"
@@ -16,6 +17,7 @@
 #include "app/config/validate.hpp"
 #include "app/sweep/results.hpp"
 #include "app/sweep/runner.hpp"
+#include "app/sweep/shard.hpp"
 #include "app/sweep/spec.hpp"
 #include "common/run_forcelab.hpp"
 #include "control/model/arm_model.hpp"
@@ -440,6 +442,58 @@ TEST_F(SweepFixture, WorkerThreadsThatCannotStartAreSaidNotFatal) {
   EXPECT_EQ(std::count(none.err.begin(), none.err.end(), '\n'), 1) << none.err;
   EXPECT_NE(none.err.find("cannot start a worker thread"), std::string::npos) << none.err;
   EXPECT_EQ(none.err.find("terminate"), std::string::npos) << none.err;
+}
+
+// Issue 21 items 6 and 12: merging a 1e6-point sweep did not finish (a search per row) and
+// ignored SIGTERM. Two shards of 5e5 points each, written here as a sweep writes them: the merge
+// and its map take seconds, and SIGTERM 0.3 s into them ends the program within a second (one
+// line, exit 1, nothing written), whether it lands in the merge or in the drawing.
+TEST(SweepMerge, SigtermEndsAMillionPointMergeWithinASecond) {
+  ft::TempDir dir("forcelab-merge-big");
+  forcelab::app::ConfigError ce;
+  const auto spec = sw::parseSpecText(
+      "scenario: default.yaml\nseeds: 1\naxes:\n"
+      "  controller.gains.Kfi: {from: 1, to: 40, steps: 1000}\n"
+      "  controller.gains.Kv[2]: {from: 10, to: 1000, steps: 1000, scale: log}\n"
+      "map:\n  x: controller.gains.Kfi\n  y: controller.gains.Kv[2]\n  color: steady_error\n",
+      dir.file("big.yaml"), ft::assetDir(), ce);
+  ASSERT_TRUE(spec) << ce.str();
+  ASSERT_EQ(spec->points(), 1'000'000u);
+  forcelab::app::analysis::RunMetrics m;
+  m.axes.emplace_back();
+  m.axes.back().axis = 2;
+  m.axes.back().peak_force = 10;
+  const std::string header = sw::resultsHeader(*spec, {2});
+  std::string dirs;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::string d = dir.file("shard" + std::to_string(k));
+    fs::create_directories(d);
+    std::string csv = "index," + header;
+    for (std::size_t i = k; i < spec->points(); i += 2) {
+      m.axes.back().steady_error = static_cast<double>(i % 7) * 0.01;
+      csv += std::to_string(i) + ',' +
+             sw::resultsRow(*spec, i, {2}, &m, forcelab::app::analysis::Outcome::kSettled, "");
+    }
+    ft::writeText(d + "/shard.csv", csv);
+    ft::writeText(d + "/shard.json", sw::shardJson(k, 2, sw::sweepJson(*spec)));
+    dirs += ' ';
+    dirs += ft::shellQuote(d);
+  }
+  const auto r = ft::runShell(
+      "exec " + ft::shellQuote(ft::forcelabBin()) + " sweep --merge" + dirs + " --out " +
+      ft::shellQuote(dir.file("merged")) + " 2>" + ft::shellQuote(dir.file("err")) +
+      " & p=$!\nsleep 0.3; t0=$(date +%s%N); kill -TERM $p; wait $p; st=$?; t1=$(date +%s%N)\n"
+      "echo \"$st $(( (t1 - t0) / 1000000 ))\"");
+  std::istringstream in(r.out);
+  int status = -1;
+  long ms = -1;
+  in >> status >> ms;
+  const std::string err = ft::readText(dir.file("err"));
+  EXPECT_EQ(status, 1) << err;
+  EXPECT_LT(ms, 1000) << err;
+  EXPECT_NE(err.find("interrupted by SIGTERM while"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(dir.file("merged")));
 }
 
 TEST(SweepSpec, GeneratedValuesAndPointOrder) {
