@@ -48,20 +48,14 @@ bool num(std::string_view s, T& v) {
 }  // namespace
 
 bool readLogCsv(const std::string& path, RunSignals& out, std::string& err, bool all_signals) {
-  out = RunSignals{};
-  out.all_signals = all_signals;
-  ConfigError ce;
-  auto fail = [&](long line, const std::string& col, const std::string& msg) {
-    ce.file = path;
-    ce.line = static_cast<int>(line);
-    ce.key = col;
-    ce.message = msg;
-    err = ce.str();
-    return false;
-  };
   std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(0, "", "found no readable file; allowed a forcelab log.csv");
-  return readLogCsv(in, path, out, err, all_signals);
+  if (in) return readLogCsv(in, path, out, err, all_signals);
+  out = RunSignals{};
+  ConfigError ce;
+  ce.file = path;
+  ce.message = "found no readable file; allowed a forcelab log.csv";
+  err = ce.str();
+  return false;
 }
 
 bool readLogCsv(std::istream& in, const std::string& path, RunSignals& out, std::string& err,

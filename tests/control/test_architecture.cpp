@@ -11,6 +11,7 @@
 #include <regex>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -33,36 +34,55 @@ bool isStd(const std::string& h) {
   return k.count(h) > 0;
 }
 
-TEST(Architecture, ControlIncludesOnlyEigenTheStandardLibraryAndItself) {
-  namespace fs = std::filesystem;
-  const fs::path root = fs::path(FORCELAB_TEST_SOURCE) / "control";
-  ASSERT_TRUE(fs::is_directory(root)) << root;
-  const std::regex inc(R"(^\s*#\s*include\s*([<"])([^>"]+)[>"])");
-  const std::map<std::string, int> rank = {
-      {"model", 0}, {"sensing", 1}, {"strategies", 1}, {"stack", 2}};
-  int files = 0;
-  for (const auto& e : fs::recursive_directory_iterator(root)) {
+/// One #include of a source file under a folder.
+struct Include {
+  std::filesystem::path file;
+  std::string room;    // the file's folder's name
+  bool quoted = true;  // "..." (else <...>)
+  std::string header;
+};
+
+/// Every #include of the .hpp and .cpp files under `root` (recursively), and how many files.
+std::vector<Include> includesUnder(const std::filesystem::path& root, int& files) {
+  static const std::regex inc(R"(^\s*#\s*include\s*([<"])([^>"]+)[>"])");
+  std::vector<Include> out;
+  files = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
     const auto ext = e.path().extension();
     if (ext != ".hpp" && ext != ".cpp") continue;
     ++files;
-    const std::string room = e.path().parent_path().filename().string();
     std::ifstream f(e.path());
     std::string line;
     while (std::getline(f, line)) {
       std::smatch m;
-      if (!std::regex_search(line, m, inc)) continue;
-      const std::string h = m[2];
-      if (m[1] == "\"") {
-        ASSERT_EQ(h.rfind("control/", 0), 0u) << e.path() << ": " << h;
-        // control/ROOM/file.hpp: a room may include its own and the rooms below it.
-        const std::string to = h.substr(8, h.find('/', 8) - 8);
-        ASSERT_TRUE(rank.count(to)) << e.path() << ": " << h;
-        ASSERT_TRUE(rank.count(room)) << e.path();
-        EXPECT_TRUE(to == room || rank.at(to) < rank.at(room) || (room == "stack" && to != "stack"))
-            << e.path() << " (room " << room << ") includes " << h;
-      } else {
-        EXPECT_TRUE(h.rfind("Eigen/", 0) == 0 || isStd(h)) << e.path() << " includes <" << h << ">";
-      }
+      if (std::regex_search(line, m, inc))
+        out.push_back(
+            {e.path(), e.path().parent_path().filename().string(), m[1] == "\"", m[2].str()});
+    }
+  }
+  return out;
+}
+
+TEST(Architecture, ControlIncludesOnlyEigenTheStandardLibraryAndItself) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(FORCELAB_TEST_SOURCE) / "control";
+  ASSERT_TRUE(fs::is_directory(root)) << root;
+  const std::map<std::string, int> rank = {
+      {"model", 0}, {"sensing", 1}, {"strategies", 1}, {"stack", 2}};
+  int files = 0;
+  for (const Include& i : includesUnder(root, files)) {
+    const std::string& h = i.header;
+    if (i.quoted) {
+      ASSERT_EQ(h.rfind("control/", 0), 0u) << i.file << ": " << h;
+      // control/ROOM/file.hpp: a room may include its own and the rooms below it.
+      const std::string to = h.substr(8, h.find('/', 8) - 8);
+      ASSERT_TRUE(rank.count(to)) << i.file << ": " << h;
+      ASSERT_TRUE(rank.count(i.room)) << i.file;
+      EXPECT_TRUE(to == i.room || rank.at(to) < rank.at(i.room) ||
+                  (i.room == "stack" && to != "stack"))
+          << i.file << " (room " << i.room << ") includes " << h;
+    } else {
+      EXPECT_TRUE(h.rfind("Eigen/", 0) == 0 || isStd(h)) << i.file << " includes <" << h << ">";
     }
   }
   EXPECT_GT(files, 30);
@@ -79,54 +99,44 @@ TEST(Architecture, AppRoomsIncludeOnlyRoomsBelowThem) {
   namespace fs = std::filesystem;
   const fs::path root = fs::path(FORCELAB_TEST_SOURCE) / "app";
   ASSERT_TRUE(fs::is_directory(root)) << root;
-  const std::regex inc(R"(^\s*#\s*include\s*([<"])([^>"]+)[>"])");
   const std::map<std::string, int> rank = {{"config", 0}, {"input", 1},    {"runtime", 2},
                                            {"output", 3}, {"analysis", 3}, {"sweep", 4},
                                            {"front", 5}};
   auto starts = [](const std::string& h, const char* p) { return h.rfind(p, 0) == 0; };
   int files = 0, app_includes = 0;
-  for (const auto& e : fs::recursive_directory_iterator(root)) {
-    const auto ext = e.path().extension();
-    if (ext != ".hpp" && ext != ".cpp") continue;
-    const std::string room = e.path().parent_path().filename().string();
-    if (e.path().parent_path() == root) continue;  // app/main.cpp: the program, above every room
-    ASSERT_TRUE(rank.count(room)) << e.path() << ": a folder of app/ without a rank";
-    ++files;
-    std::ifstream f(e.path());
-    std::string line;
-    while (std::getline(f, line)) {
-      std::smatch m;
-      if (!std::regex_search(line, m, inc)) continue;
-      const std::string h = m[2];
-      if (m[1] == "\"") {
-        if (starts(h, "app/")) {
-          ++app_includes;
-          const std::string to = h.substr(4, h.find('/', 4) - 4);
-          ASSERT_TRUE(rank.count(to)) << e.path() << ": " << h;
-          EXPECT_TRUE(to == room || rank.at(to) < rank.at(room))
-              << e.path() << " (room " << room << ", rank " << rank.at(room) << ") includes " << h
-              << " (rank " << rank.at(to) << ")";
-        } else if (starts(h, "physics/")) {
-          EXPECT_GE(rank.at(room), rank.at("runtime")) << e.path() << " includes " << h;
-        } else if (starts(h, "ui/")) {
-          EXPECT_EQ(room, "front") << e.path() << " includes " << h;
-        } else {
-          EXPECT_TRUE(starts(h, "control/")) << e.path() << " includes \"" << h << "\"";
-        }
+  for (const Include& i : includesUnder(root, files)) {
+    if (i.file.parent_path() == root) continue;  // app/main.cpp: the program, above every room
+    ASSERT_TRUE(rank.count(i.room)) << i.file << ": a folder of app/ without a rank";
+    const std::string& h = i.header;
+    const int mine = rank.at(i.room);
+    if (i.quoted) {
+      if (starts(h, "app/")) {
+        ++app_includes;
+        const std::string to = h.substr(4, h.find('/', 4) - 4);
+        ASSERT_TRUE(rank.count(to)) << i.file << ": " << h;
+        EXPECT_TRUE(to == i.room || rank.at(to) < mine)
+            << i.file << " (room " << i.room << ", rank " << mine << ") includes " << h << " (rank "
+            << rank.at(to) << ")";
+      } else if (starts(h, "physics/")) {
+        EXPECT_GE(mine, rank.at("runtime")) << i.file << " includes " << h;
+      } else if (starts(h, "ui/")) {
+        EXPECT_EQ(i.room, "front") << i.file << " includes " << h;
       } else {
-        if (starts(h, "SDL") || starts(h, "SDL2/")) {
-          EXPECT_TRUE(room == "input" || room == "front") << e.path() << " includes <" << h << ">";
-        }
-        if (starts(h, "imgui") || starts(h, "GL/")) {
-          EXPECT_EQ(room, "front") << e.path() << " includes <" << h << ">";
-        }
-        if (starts(h, "urdf") || starts(h, "console_bridge")) {
-          EXPECT_EQ(room, "config") << e.path() << " includes <" << h << ">";
-        }
-        EXPECT_FALSE(starts(h, "bullet/") || starts(h, "btBullet") || starts(h, "Bullet"))
-            << e.path() << " includes <" << h << ">";
+        EXPECT_TRUE(starts(h, "control/")) << i.file << " includes \"" << h << "\"";
       }
+      continue;
     }
+    if (starts(h, "SDL") || starts(h, "SDL2/")) {
+      EXPECT_TRUE(i.room == "input" || i.room == "front") << i.file << " includes <" << h << ">";
+    }
+    if (starts(h, "imgui") || starts(h, "GL/")) {
+      EXPECT_EQ(i.room, "front") << i.file << " includes <" << h << ">";
+    }
+    if (starts(h, "urdf") || starts(h, "console_bridge")) {
+      EXPECT_EQ(i.room, "config") << i.file << " includes <" << h << ">";
+    }
+    EXPECT_FALSE(starts(h, "bullet/") || starts(h, "btBullet") || starts(h, "Bullet"))
+        << i.file << " includes <" << h << ">";
   }
   EXPECT_GT(files, 60);
   EXPECT_GT(app_includes, 100);
