@@ -118,11 +118,23 @@ seed sweep_spec assets/sweeps/*.yaml tests/sweeps/*.yaml
 seed set tests/fuzz/corpus-set/*
 seed log "$work/run/log.csv"
 seed shard "$work/shard/shard.json" "$work/shard/shard.csv"
+# The leaks of third-party libraries the test stage suppresses (urdfdom's reference cycle on a
+# looped URDF, which the URDF target's mutations make) are not forcelab's either.
+supp="$PWD/tests/lsan.supp"
 for t in urdf mapping virtual_pad sweep_spec set log shard; do
   mkdir -p "$work/artifacts-$t"
-  if ! (cd build-asan && "./bin/fuzz_$t" -max_total_time="$FUZZ_EACH_SECONDS" -rss_limit_mb=2048 \
+  if ! (cd build-asan && LSAN_OPTIONS=suppressions="$supp" "./bin/fuzz_$t" \
+    -max_total_time="$FUZZ_EACH_SECONDS" -rss_limit_mb=2048 \
     -max_len=65536 -timeout=10 -artifact_prefix="$work/artifacts-$t/" "$work/corpus-$t") \
     >"$work/fuzz-$t.log" 2>&1; then
+    # One known exception, until the bounded YAML parser (issue 21 item 1) replaces
+    # YAML::LoadAll: a timeout whose stack is inside yaml-cpp 0.7's LoadAll (the mapping, the
+    # sweep spec and --set values are YAML) is reported, not fatal. Anything else fails.
+    if ! compgen -G "$work/artifacts-$t/[!t]*" >/dev/null &&
+      grep -q 'in YAML::LoadAll' "$work/fuzz-$t.log"; then
+      echo "fuzz_$t: a slow input inside yaml-cpp's YAML::LoadAll: $(ls "$work/artifacts-$t")"
+      continue
+    fi
     tail -n 40 "$work/fuzz-$t.log" >&2
     echo "fuzz_$t: failed: $(ls "$work/artifacts-$t")" >&2
     exit 1
