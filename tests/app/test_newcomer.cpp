@@ -62,6 +62,33 @@ TEST(Newcomer, ReadmeBuildThenTestScript) {
   EXPECT_EQ(generatorOf(b), gen);
 }
 
+// Issue 19: the README's first command built every test program too (999 s on this machine
+// before the first run). It builds the program and forcelab_bench (CONTRACT.md: both exist after
+// it) and nothing of the tests: the commands Ninja would run for the named targets (-t commands,
+// which builds nothing) link both programs and compile no test; `all` (scripts/test.sh) links
+// the test programs.
+TEST(Newcomer, ReadmeCommandOneBuildsTheProgramsNotTheTests) {
+  const std::string readme = ft::readText(ft::sourceDir() + "/README.md");
+  const std::string build = "cmake --build build -j2 --target forcelab forcelab_bench && ";
+  ASSERT_NE(readme.find(build + "build/bin/forcelab --headless"), std::string::npos)
+      << "command 1 builds the two programs, then runs";
+  if (ft::runShell("command -v ninja").status != 0) GTEST_SKIP() << "no ninja";
+  ft::TempDir d("forcelab-newcomer");
+  const std::string b = d.file("build");
+  const auto conf = ft::runShell("cd " + src() + " && cmake -S . -B " + ft::shellQuote(b) +
+                                 " -G Ninja -DCMAKE_BUILD_TYPE=Release");
+  ASSERT_EQ(conf.status, 0) << conf.err;
+  const auto named =
+      ft::runShell("ninja -C " + ft::shellQuote(b) + " -t commands forcelab forcelab_bench");
+  ASSERT_EQ(named.status, 0) << named.err;
+  EXPECT_NE(named.out.find("-o bin/forcelab "), std::string::npos);
+  EXPECT_NE(named.out.find("-o bin/forcelab_bench "), std::string::npos);
+  EXPECT_EQ(named.out.find("forcelab_tests_"), std::string::npos);
+  EXPECT_EQ(named.out.find("/tests/app/test_"), std::string::npos);
+  const auto all = ft::runShell("ninja -C " + ft::shellQuote(b) + " -t commands");
+  EXPECT_NE(all.out.find("-o bin/forcelab_tests_app "), std::string::npos);
+}
+
 TEST(Newcomer, TestScriptThenReadmeBuild) {
   ft::TempDir d("forcelab-newcomer");
   const std::string b = d.file("build");
