@@ -304,6 +304,13 @@ std::string folderName(std::string_view v) {
   return v.empty() ? "found an empty folder name; allowed a folder for the outputs" : "";
 }
 
+std::string jobCount(std::string_view v) {
+  long long n = 0;
+  return cfg::parseInt(std::string(v), n) && n >= 1 && n <= 4096
+             ? ""
+             : refused(v, "a number of worker threads in 1..4096");
+}
+
 std::string pngFile(std::string_view v) {
   const auto dot = v.rfind('.');
   const std::string_view ext = dot == std::string_view::npos ? "" : v.substr(dot);

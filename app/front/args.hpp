@@ -95,5 +95,6 @@ std::string refused(std::string_view v, std::string_view allowed);
 std::string fileName(std::string_view v);    // a non-empty path
 std::string folderName(std::string_view v);  // a non-empty path (an output folder)
 std::string pngFile(std::string_view v);     // a file name ending in .png
+std::string jobCount(std::string_view v);    // a number of worker threads in 1..4096
 
 }  // namespace forcelab::app::cli

@@ -8,14 +8,16 @@
 #include <filesystem>
 #include <string>
 
+#include "app/config/expectations.hpp"
 #include "app/config/scenario.hpp"
 #include "app/config/scenario_keys.hpp"
 #include "app/front/compare.hpp"
-#include "app/front/desktop.hpp"
+#include "app/front/desktop_app.hpp"
 #include "app/front/display.hpp"
 #include "app/front/headless.hpp"
 #include "app/front/report.hpp"
 #include "app/front/sweep_cmd.hpp"
+#include "app/front/test_cmd.hpp"
 #include "app/input/gamepad.hpp"
 #include "app/input/virtual_pad.hpp"
 #include "app/runtime/rt.hpp"
@@ -49,6 +51,7 @@ constexpr cli::Flag kProgramFlags[] = {
      "controller.gains.Kv[2]=150, arm.q0[3]=0.1",
      true},
     {"--keep-events", "", "with --set controller.type: keep the original strategy's event gains"},
+    {"--no-expect", "", "drop the scenario's expectations (expect:) for this run"},
     {"--list-controllers", "", "print the strategy catalogue"},
     {"--list-keys", "", "print the scenario keys as a Markdown table (README)"},
     {"--version", "", "print the version"},
@@ -91,6 +94,8 @@ constexpr const char* kProgramSynopsis =
     "side\n"
     "       forcelab sweep SPEC.yaml --out DIR              a parameter sweep and its map\n"
     "       forcelab sweep --merge SHARD_DIR... --out DIR   a sharded sweep, joined\n"
+    "       forcelab test PATH... [--jobs N] [--junit FILE] run the scenarios' expectations\n"
+    "                [--out DIR] [--keep-logs] [--set K=V] [--filter GLOB]\n"
     "       forcelab --help | --version                     (and forcelab COMMAND --help)";
 
 constexpr const char* kProgramEpilog =
@@ -100,7 +105,9 @@ constexpr const char* kProgramEpilog =
     "safety stop, and where the files are.\n"
     "Exit status: 0 finished (also after SIGINT/SIGTERM/SIGHUP during the run, with what was\n"
     "logged), 1 other error (also SIGINT/SIGTERM/SIGHUP before the run started: nothing "
-    "written),\n2 invalid input, 3 a safety stop fired.\n";
+    "written),\n2 invalid input, 3 a safety stop fired (that the scenario's expectations do not "
+    "ask\n"
+    "for), 4 an expectation failed.\n";
 
 int runProgram(const cli::Args& a);
 
@@ -248,6 +255,7 @@ int readOptions(const cli::Args& a, Options& o) {
     if (!parseOverride(v, ov, ce)) return cli::invalid(a, ce.str());
     o.parse.overrides.push_back(ov);
   }
+  if (a.has("--no-expect")) o.parse.overrides.push_back(dropExpectations());  // after every --set
   if (a.has("--mapping")) {
     MappingError me;
     auto m = loadMapping(a.value("--mapping"), me);
@@ -296,7 +304,7 @@ int runCli(int argc, char** argv) {
   programSignals();
   // The first whose name (and mode switch) the arguments give; the program itself last.
   static const cli::Command* const kCommands[] = {&sweepMergeCommand(), &sweepCommand(),
-                                                  &compareCommand(), &kProgram};
+                                                  &compareCommand(), &testCommand(), &kProgram};
   return cli::dispatch(kCommands, argc, argv);
 }
 

@@ -1,5 +1,5 @@
 // What the command line asks of a run of a scenario: headless (app/front/headless.hpp) or the
-// desktop app (app/front/desktop.hpp).
+// desktop app (app/front/desktop_app.hpp).
 #pragma once
 
 #include <memory>
@@ -23,7 +23,7 @@ struct Options {
   Mapping mapping = defaultMapping();  // gamepad and keyboard (desktop app)
   std::string controller_db;           // SDL gamecontrollerdb.txt to load (desktop app)
   std::shared_ptr<VirtualPad> pad;     // scripted SDL virtual gamepad, parsed (desktop app)
-  ParseOptions parse;                  // --set KEY=VALUE overrides, --keep-events
+  ParseOptions parse;                  // --set KEY=VALUE overrides, --keep-events, --no-expect
 };
 
 }  // namespace forcelab::app

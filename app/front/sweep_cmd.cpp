@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "app/config/expectations.hpp"
 #include "app/config/scenario.hpp"
 #include "app/front/figures.hpp"
 #include "app/output/atomic_file.hpp"
@@ -34,13 +35,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace an = analysis;
 
-std::string jobsCheck(std::string_view v) {
-  long long n = 0;
-  return cfg::parseInt(std::string(v), n) && n >= 1 && n <= 4096
-             ? ""
-             : cli::refused(v, "a number of worker threads in 1..4096");
-}
-
 std::string shardCheck(std::string_view v) {
   return sweep::parseShardArg(std::string(v)) ? ""
                                               : cli::refused(v, "K/N with 0 <= K < N, such as 0/4");
@@ -53,7 +47,7 @@ constexpr cli::Flag kSweepFlags[] = {
     {"--out", "DIR",
      "DIR/results.csv, DIR/sweep.json, DIR/map.png (a shard: DIR/shard.csv and\nDIR/shard.json)",
      false, cli::folderName},
-    {"--jobs", "N", "worker threads (default: every core)", false, jobsCheck},
+    {"--jobs", "N", "worker threads (default: every core)", false, cli::jobCount},
     {"--shard", "K/N", "run only the points whose index mod N is K, and write a shard", false,
      shardCheck},
     {"--keep-logs", "", "also write every run's log as DIR/logs/INDEX.csv"},
@@ -134,6 +128,7 @@ int writeWhole(const cli::Args& a, const sweep::Spec& spec, const std::string& s
 /// The terminal's progress line.
 struct ProgressPrinter {
   bool tty = ::isatty(2) != 0;
+  bool by_expectations = false;  // the spec classifies by expectations: their class is shown
   double last_print = -1e9;
   std::size_t width = 0;
   void operator()(const sweep::Progress& p) {
@@ -152,6 +147,7 @@ struct ProgressPrinter {
     std::string line = head;
     line += ";";
     for (an::Outcome o : an::kOutcomes) {
+      if (o == an::Outcome::kFailedExpectation && !by_expectations) continue;
       line += ' ';
       line += an::outcomeName(o);
       line += ' ';
@@ -194,8 +190,20 @@ int loadSweep(const cli::Args& a, Loaded& l) {
   ScenarioError se;
   ParseOptions fixed;
   fixed.overrides = l.spec->fixed;
+  // The points read their expectations only when the sweep classifies by them (Runner::run).
+  if (!l.spec->by_expectations) fixed.overrides.push_back(dropExpectations());
   auto base = parseScenarioText(l.base_text, l.spec->scenario_path, FORCELAB_ASSET_DIR, se, fixed);
   if (!base) return cli::invalid(a, se.str());
+  if (l.spec->by_expectations && base->expect.empty()) {
+    ConfigError ae;
+    ae.file = l.spec->file;
+    ae.line = l.spec->classify_line;
+    ae.key = "classify";
+    ae.message = "found expectations, but the base scenario " + l.spec->scenario_path +
+                 " has no expect: block; allowed metrics, or a base scenario with expectations";
+    return cli::invalid(a, ae.str());
+  }
+  l.spec->expectations = base->expect.size();
   for (int ax = 0; ax < control::kAxes; ++ax)
     if (base->hybrid.force_axes[static_cast<std::size_t>(ax)]) l.metric_axes.push_back(ax);
   if (const std::optional<ConfigError> bad =
@@ -221,6 +229,7 @@ int runPoints(const cli::Args& a, const Loaded& l, const std::string& out,
       return cli::invalid(a, "--keep-logs: cannot create " + ro.logs_dir + ": " + ec.message());
   }
   ProgressPrinter printer;
+  printer.by_expectations = l.spec->by_expectations;
   ro.progress = [&printer](const sweep::Progress& p) { printer(p); };
   ro.notice = [&a](const std::string& n) { cli::say(a, "note: " + n); };
   const sweep::Runner runner(*l.spec, l.base_text, FORCELAB_ASSET_DIR, l.metric_axes);

@@ -15,10 +15,21 @@ actuator: {torque_scale: 1.0, torque_limit: [300, 300, 150, 40, 40, 40], frictio
 sensor: {noise: 0.1, drop: 4}
 surface: {stiffness: 1.0e4, damping: 20, friction: 0.3}
 teleop: {max_speed: 0.2, max_turn: 0.5, max_force: 20, max_torque: 2}
-filters: {velocity_window: [5, 5, 5, 3, 3, 3], force_cutoff: 10}
+filters: {force_cutoff: 10}  # eq. 27: the default windows, 16.7 ms (10 ms on the wrist) at any rate
 controller: {type: impedance_ss}
 hybrid: {force_axes: [z], to_force: 2.0, from_force: 1.0, switching: bidirectional}
 input:
   - {t: 0.0, axes: [0, 0, 0.5, 0, 0, 0]}
   - {t: 0.4, axes: [0, 0, 0.05, 0, 0, 0]}
   - {t: 2.17, axes: [0, 0, 0, 0, 0, 0]}
+
+# What the run must show (forcelab test assets): no hybrid switch, contact at 1.43 s (the
+# approach lags the stick more than with `impedance`: within 0.05 s) without a bounce, and a press
+# at the target spring K k_e/(K + k_e) 7.7 mm = 10 N, within 0.6 N (the creep's end at 2.17 s sets
+# the 7.7 mm: 0.4 mm of it is 0.5 N; seen 10.44 N).
+expect:
+  - {count: mode_switches, equal: 0}
+  - {metric: first_contact, near: 1.43, tol: 0.05}
+  - {count: contact_losses, max: 0}
+  - {signal: TrueForc, axis: z, stat: mean, last: 0.5, near: 10, tol: 0.6}
+  - {safety_stop: none}

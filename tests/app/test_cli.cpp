@@ -180,8 +180,9 @@ TEST(Headless, ProgramNeverDiesOfASignalOnGarbage) {
 namespace {
 TEST(Headless, EveryShippedScenarioRuns) {
   // Users learn from these files: each must parse and run. The one that shows the paper's gains
-  // failing on our arm ends in a safety stop (exit 3) by design; all others press on a surface
-  // (or, resolved_accel, move past an obstacle) and finish cleanly.
+  // failing on our arm ends in a safety stop by design, which its expectations ask for (so exit
+  // 0, not 3); all others press on a surface (or, resolved_accel, move past an obstacle) and
+  // finish cleanly, meeting their expectations.
   int n = 0;
   for (const auto& e : fs::directory_iterator(ft::assetDir() + "/scenarios")) {
     if (e.path().extension() != ".yaml") continue;
@@ -190,7 +191,7 @@ TEST(Headless, EveryShippedScenarioRuns) {
     auto r = ft::runForcelab("--headless --scenario '" + e.path().string() + "' --out '" +
                              d.file("out") + "'");
     const bool fails_by_design = e.path().filename() == "paper_gains_integral.yaml";
-    EXPECT_EQ(r.status, fails_by_design ? 3 : 0) << e.path() << ": " << r.err;
+    EXPECT_EQ(r.status, 0) << e.path() << ": " << r.err;
     const auto s = ft::readSummary(d.file("out/summary.json"));
     ASSERT_FALSE(s.is_discarded()) << e.path();
     if (fails_by_design) {
@@ -324,11 +325,13 @@ TEST(Headless, PrintsOneSummaryLineUnlessQuiet) {
   const auto s = ft::readSummary(d.file("out/summary.json"));
   const auto log = ft::readLog(d.file("out/log.csv"));
   // integral: 4.000 s simulated in 0.081 s wall (49.4x real time); final force z 9.84 N against
-  // reference 10.00 N; 1 mode switch, 0 contact losses; no safety stop; wrote D/log.csv and ...
+  // reference 10.00 N; 1 mode switch, 0 contact losses; no safety stop; wrote D/log.csv and
+  // D/summary.json; 6/6 expectations met (default.yaml's expect: block)
   const std::regex line(
       R"(^integral: 4\.000 s simulated in ([0-9.]+) s wall \(([0-9.e+]+)x real time\); final )"
       R"(force z (-?[0-9.]+) N against reference (-?[0-9.]+) N; 1 mode switch, 0 contact )"
-      R"(losses; no safety stop; wrote (.+)/log\.csv and (.+)/summary\.json\n$)");
+      R"(losses; no safety stop; wrote (.+)/log\.csv and (.+)/summary\.json; 6/6 expectations )"
+      R"(met\n$)");
   std::smatch m;
   ASSERT_TRUE(std::regex_match(r.out, m, line)) << r.out;
   // The figures are the run's: the same as summary.json and the log's last row (two decimals).
@@ -394,6 +397,11 @@ TEST(Cli, OneParserForEverySubcommandNamesWhatIsAllowed) {
       {"sweep --merge a --jobs 2",
        "--jobs: found an unknown flag for forcelab sweep --merge; allowed --out or --help"},
       {"sweep --merge --out " + d.file("m"), "found no SHARD_DIR; allowed forcelab sweep --merge"},
+      {"test", "forcelab test: found no PATH; allowed forcelab test PATH"},
+      {"test a.yaml --jobs=0", "--jobs: found '0'; allowed a number of worker threads in 1..4096"},
+      {"test a.yaml --filtr '*.yaml'",
+       "--filtr: found an unknown flag for forcelab test; allowed --filter GLOB (the nearest"},
+      {"test a.yaml --keep-logs=yes", "--keep-logs: found the value 'yes' for a flag that takes"},
   };
   for (const auto& c : cases) {
     const std::string e = oneLineError(ft::runForcelab(c.args), c.args);
@@ -401,11 +409,12 @@ TEST(Cli, OneParserForEverySubcommandNamesWhatIsAllowed) {
     EXPECT_NE(e.find("--help)"), std::string::npos) << e;  // "(see forcelab ... --help)"
   }
   EXPECT_TRUE(fs::is_empty(d.path));
-  // --flag=VALUE runs as --flag VALUE does, byte for byte.
-  const auto a = ft::runForcelab("--headless --quiet --scenario=" + sc + " --set=duration=0.5 " +
-                                 "--out=" + ft::shellQuote(d.file("eq")));
-  const auto b = ft::runForcelab("--headless --quiet --scenario " + sc + " --set duration=0.5 " +
-                                 "--out " + ft::shellQuote(d.file("sp")));
+  // --flag=VALUE runs as --flag VALUE does, byte for byte (a short press: without the
+  // default scenario's expectations, which ask for its whole length).
+  const auto a = ft::runForcelab("--headless --quiet --no-expect --scenario=" + sc +
+                                 " --set=duration=0.5 --out=" + ft::shellQuote(d.file("eq")));
+  const auto b = ft::runForcelab("--headless --quiet --no-expect --scenario " + sc +
+                                 " --set duration=0.5 --out " + ft::shellQuote(d.file("sp")));
   ASSERT_EQ(a.status, 0) << a.err;
   ASSERT_EQ(b.status, 0) << b.err;
   EXPECT_EQ(ft::readText(d.file("eq/log.csv")), ft::readText(d.file("sp/log.csv")));
@@ -425,7 +434,10 @@ TEST(Cli, EverySubcommandHasItsHelp) {
            {"sweep -h",
             {"usage: forcelab sweep SPEC.yaml", "--jobs N", "--shard K/N", "--keep-logs",
              "--set KEY=VALUE", "--points"}},
-           {"sweep --merge --help", {"usage: forcelab sweep --merge SHARD_DIR... --out DIR"}}}) {
+           {"sweep --merge --help", {"usage: forcelab sweep --merge SHARD_DIR... --out DIR"}},
+           {"test --help",
+            {"usage: forcelab test PATH...", "--jobs N", "--junit FILE", "--out DIR", "--keep-logs",
+             "--set KEY=VALUE", "--filter GLOB"}}}) {
     const auto r = ft::runForcelab(c.args);
     EXPECT_EQ(r.status, 0) << c.args << ": " << r.err;
     for (const auto& f : c.flags)
@@ -454,7 +466,7 @@ TEST(Cli, WithoutADisplayTheDesktopAppExitsAtOnce) {
   ft::TempDir d;
   const auto h = ft::runShell(
       "env -u DISPLAY -u WAYLAND_DISPLAY " + ft::shellQuote(ft::forcelabBin()) +
-      " --headless --quiet --scenario '" + ft::assetDir() +
+      " --headless --quiet --no-expect --scenario '" + ft::assetDir() +
       "/scenarios/default.yaml' --set duration=0.2 --out " + ft::shellQuote(d.file("o")));
   EXPECT_EQ(h.status, 0) << h.err;
 }

@@ -27,7 +27,7 @@ struct ThreeRuns {
       const std::string out = dir.file("press" + std::to_string(f));
       const auto r = ft::runForcelab(
           "--headless --scenario '" + ft::assetDir() + "/scenarios/default.yaml' --out '" + out +
-          "' --set duration=2.5 --set teleop.max_force=" + std::to_string(f));
+          "' --set duration=2.5 --set teleop.max_force=" + std::to_string(f) + " --no-expect");
       EXPECT_EQ(r.status, 0) << r.err;
       runs.push_back(out);
     }
@@ -115,7 +115,8 @@ struct OneLog {
   ft::TempDir dir{"forcelab-compare-many"};
   std::string log = dir.file("base/log.csv");
   OneLog() {
-    const auto r = ft::runForcelab("--headless --quiet --scenario '" + ft::assetDir() +
+    // A short press (--no-expect: the default scenario's expectations ask for its whole length).
+    const auto r = ft::runForcelab("--headless --quiet --no-expect --scenario '" + ft::assetDir() +
                                    "/scenarios/default.yaml' --set duration=1 --out '" +
                                    dir.file("base") + "'");
     EXPECT_EQ(r.status, 0) << r.err;
