@@ -245,6 +245,15 @@ bool addOverride(std::vector<Override>& list, const Override& o, ConfigError& er
   return true;
 }
 
+bool addOverrides(std::vector<Override>& list, const std::vector<std::string>& args,
+                  ConfigError& err) {
+  for (const std::string& arg : args) {
+    Override o;
+    if (!parseOverride(arg, o, err) || !addOverride(list, o, err)) return false;
+  }
+  return true;
+}
+
 bool applyOverrides(YAML::Node& root, const ParseOptions& opt, const ListOf& list_of,
                     ConfigError& err) {
   if (opt.overrides.empty()) return true;
@@ -291,9 +300,14 @@ int overrideFor(const ParseOptions& opt, const std::string& key) {
     return inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 &&
            (inner[outer.size()] == '.' || inner[outer.size()] == '[');
   };
+  // The override of that very key first: "surface=abc" then "surface.damping=20" fails on key
+  // 'surface' while applying the second, and the first is the one to blame (a sweep's bad value
+  // was blamed on the next axis).
+  for (int k = static_cast<int>(opt.overrides.size()) - 1; k >= 0; --k)
+    if (opt.overrides[static_cast<std::size_t>(k)].key == key) return k;
   for (int k = static_cast<int>(opt.overrides.size()) - 1; k >= 0; --k) {
     const std::string& ok = opt.overrides[static_cast<std::size_t>(k)].key;
-    if (ok == key || within(key, ok) || within(ok, key)) return k;
+    if (within(key, ok) || within(ok, key)) return k;
   }
   return -1;
 }

@@ -52,6 +52,10 @@ Override makeOverride(const std::string& key, const std::string& value);
 /// Appends a user's override to `list`, refusing a second one of the same (canonical) key, as a
 /// file refuses a key given twice. False with `err`.
 bool addOverride(std::vector<Override>& list, const Override& o, ConfigError& err);
+/// Every "--set KEY=VALUE" argument of a command line, parsed and added in order (parseOverride,
+/// then addOverride). False with `err` at the first bad one.
+bool addOverrides(std::vector<Override>& list, const std::vector<std::string>& args,
+                  ConfigError& err);
 /// "--set ARG" for messages, ARG shortened (cfg::shorten).
 std::string overrideLabel(const std::string& raw);
 
@@ -66,7 +70,7 @@ bool applyOverrides(YAML::Node& root, const ParseOptions& opt, const ListOf& lis
                     ConfigError& err);
 
 /// Which override (index into opt.overrides) an error at scenario key `key` is about: the last
-/// one whose key is `key`, inside it or above it; -1 when none.
+/// one whose key is `key`, else the last inside it or above it; -1 when none.
 int overrideFor(const ParseOptions& opt, const std::string& key);
 
 /// A number as YAML text that reads back to the same double (shortest round-trip form).

@@ -36,6 +36,12 @@ struct ConfigError {
 /// `s` with control characters escaped (\n, \r, \xNN): messages that quote input stay one line.
 std::string oneLine(const std::string& s);
 
+/// `s` as valid UTF-8: every byte that does not belong to a well-formed UTF-8 sequence (a Latin-1
+/// file name, a truncated sequence, an overlong form, a surrogate) written as the text "\xNN".
+/// Every string that reaches a JSON file goes through it (JSON holds Unicode text only, and
+/// nlohmann::json::dump throws on anything else).
+std::string utf8Escaped(std::string_view s);
+
 /// Reads a whole file that must be a regular file of at most `max_bytes` (checked before reading:
 /// a FIFO, a device such as /dev/zero or a folder is refused without blocking). `what` names the
 /// file's role in messages ("scenario", "gamepad mapping"). On failure: nullopt and `err`.
@@ -195,6 +201,17 @@ int nestingDepth(const std::string& text);
 /// pre-check for XML parsers that recurse per element (TinyXML under urdfdom). Stops counting once
 /// past `stop_at` (the caller's limit), so hostile input costs one pass at most.
 int xmlNestingDepth(std::string_view text, int stop_at);
+
+/// What the same one pass finds of an XML document's shape, before a parser sees it: the deepest
+/// nesting, the elements at the top level (and the name of the first), and how many elements of
+/// `counted` (a name, such as "link") there are at any depth.
+struct XmlOutline {
+  int depth = 0;          // counted up to the pass's stop_at, as xmlNestingDepth
+  int top_elements = 0;   // elements at depth 1 (a document has one: the root)
+  std::string first_top;  // the first one's name
+  long long counted = 0;  // elements named `counted`
+};
+XmlOutline xmlOutline(std::string_view text, int stop_at, std::string_view counted = {});
 
 }  // namespace cfg
 }  // namespace forcelab::app

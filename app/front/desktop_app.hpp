@@ -17,6 +17,17 @@
 // --record-session and --out.
 #pragma once
 
+#include "app/config/scenario.hpp"
+#include "app/front/options.hpp"
+
+namespace forcelab::app {
+
+/// Opens the desktop app on the scenario; returns the exit status when the window closes (a
+/// build without the UI says so and returns 1).
+int runDesktop(const Scenario& sc, const Options& o);
+
+}  // namespace forcelab::app
+
 #ifdef FORCELAB_HAVE_UI
 
 #include <chrono>

@@ -10,8 +10,8 @@
 
 #include "app/analysis/run_judge.hpp"
 #include "app/front/report.hpp"
+#include "app/front/screenshot.hpp"
 #include "app/output/run_outputs.hpp"
-#include "app/output/screenshot.hpp"
 #include "app/runtime/live_session.hpp"
 #include "app/runtime/rt.hpp"
 #include "app/runtime/simulation.hpp"

@@ -10,12 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "app/front/args.hpp"
+
 namespace forcelab::app {
 
-/// The command (argv after "test"); returns the exit status: 0 every scenario passed, 4
-/// (kExitExpectationFailed) one failed or did not load, 2 invalid command line or no scenario
-/// with expectations found, 1 interrupted or a file could not be written.
-int runTest(int argc, char** argv);
+/// `forcelab test PATH...`: its flags, its usage and what runs it (cli::dispatch). Its exit
+/// status: 0 every scenario passed, 4 (kExitExpectationFailed) one failed or did not load, 2
+/// invalid command line or no scenario with expectations found, 1 interrupted or a file could not
+/// be written.
+const cli::Command& testCommand();
 
 /// What a folder walk found: the scenario files with expectations, and every other YAML file
 /// with why it was skipped ("no expectations", "not a scenario: ...", "filtered out").

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
 
 namespace forcelab::app::sweep {
 
@@ -16,8 +17,12 @@ struct PoolStatus {
 /// Runs job(k) for k in [0, n) on min(workerCount(jobs), n) threads. A job returns false to stop
 /// every worker from taking more. `tick` is called on the calling thread every `period_s` while
 /// jobs run, and once at the end. True when every job ran and none said stop.
+/// A worker thread that cannot be started (EAGAIN: `ulimit -u`, a container's pid limit) is no
+/// crash: the jobs run on the threads that started, and `notice` says how many of how many; when
+/// none started, `err` says why and the result is false.
 bool runPool(std::size_t n, int jobs, const std::function<bool(std::size_t)>& job,
-             const std::function<void(const PoolStatus&)>& tick, double period_s);
+             const std::function<void(const PoolStatus&)>& tick, double period_s, std::string& err,
+             const std::function<void(const std::string&)>& notice = {});
 
 /// Worker threads for `jobs` (0: every core, at least 1).
 int workerCount(int jobs);

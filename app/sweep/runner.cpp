@@ -103,7 +103,11 @@ bool Runner::runAll(const RunOptions& opt, std::vector<PointResult>& results,
     for (std::size_t c = 0; c < classes.size(); ++c) p.classes[c] = classes[c].load();
     opt.progress(p);
   };
-  return runPool(indices.size(), opt.jobs, job, tick, opt.progress_period_s) && err.empty();
+  std::string pool_err;
+  const bool complete =
+      runPool(indices.size(), opt.jobs, job, tick, opt.progress_period_s, pool_err, opt.notice);
+  if (!pool_err.empty()) err = pool_err;
+  return complete && err.empty();
 }
 
 }  // namespace forcelab::app::sweep

@@ -12,7 +12,7 @@
 #include <set>
 #include <utility>
 
-#include "app/config/mapping.hpp"
+#include "app/input/mapping.hpp"
 #include "common/ddarm_fixture.hpp"
 #include "control/model/arm_model.hpp"
 #include "control/strategies/strategy.hpp"
