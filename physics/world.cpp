@@ -35,6 +35,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "control/sensing/lord_sensor.hpp"
 
@@ -171,6 +172,74 @@ Iso3 taskFrame(const SurfaceSpec& s) {
   return T;
 }
 
+namespace {
+
+/// Appends values' bytes: a key equal byte for byte means equal values, bit for bit.
+class KeyBytes {
+ public:
+  template <class T>
+  void raw(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  template <class Derived>
+  void mat(const Eigen::DenseBase<Derived>& m) {
+    raw(static_cast<std::int64_t>(m.size()));
+    for (Eigen::Index k = 0; k < m.size(); ++k) raw(static_cast<double>(m.derived()(k)));
+  }
+  void iso(const Iso3& t) { mat(t.matrix()); }
+  void inertial(const control::Inertial& in) {
+    raw(in.mass);
+    mat(in.com);
+    mat(in.inertia);
+  }
+  std::string take() { return std::move(out_); }
+
+ private:
+  std::string out_;
+};
+
+}  // namespace
+
+std::string stateKey(const WorldConfig& cfg) {
+  KeyBytes k;
+  // The arm, as World::Impl::build() and control::buildModel() read it.
+  k.raw(static_cast<std::int64_t>(cfg.arm.joints.size()));
+  for (const auto& j : cfg.arm.joints) {
+    k.iso(j.origin);
+    k.mat(j.axis);
+    k.inertial(j.inertial);
+  }
+  k.iso(cfg.arm.link6_to_sensor);
+  k.iso(cfg.arm.sensor_to_tool);
+  k.inertial(cfg.arm.tool);
+  k.raw(cfg.arm.tool_collision.kind);
+  k.mat(cfg.arm.tool_collision.size);
+  k.iso(cfg.arm.tool_collision.origin);
+  k.mat(cfg.q0);
+  const SurfaceSpec& s = cfg.surface;
+  k.raw(s.kind);
+  k.raw(s.stiffness);
+  k.raw(s.damping);
+  k.raw(s.friction);
+  k.mat(s.position);
+  k.mat(s.size);
+  const ActuatorSpec& a = cfg.actuator;
+  k.raw(a.torque_scale);
+  k.mat(a.torque_limit);
+  k.mat(a.coulomb);
+  k.mat(a.viscous);
+  const SensorSpec& n = cfg.sensor;
+  k.raw(n.rate);
+  k.raw(n.phase);
+  k.raw(n.force_noise);
+  k.raw(n.torque_noise);
+  k.raw(n.resolver_bits);
+  k.raw(cfg.physics_rate);
+  k.raw(cfg.seed);
+  return k.take();
+}
+
 struct World::Impl {
   WorldConfig cfg;
   int nj = 0;         // revolute joints (Bullet links 0..nj-1)
@@ -243,6 +312,20 @@ struct World::Impl {
   void readState();
   void readContacts();
   void sampleSensor(double t_k);
+};
+
+struct World::State {
+  std::string key;  // stateKey() of the configuration it was saved from
+  std::uint64_t steps = 0;
+  VecJ q, qd;  // Bullet's joint positions and velocities
+  GroundTruth truth;
+  Vec3 tool_v, tool_w, tool_a, tool_wdot, contact_force_tool, contact_torque_sensor;
+  Gauss gauss{0};
+  control::GaugeVec bias;
+  std::uint64_t next_set = 0;
+  control::StrainGaugeSet latest;
+  bool have_set = false;
+  control::ResolverSample resolvers;
 };
 
 void World::Impl::validate() const {
@@ -588,5 +671,70 @@ const GroundTruth& World::truth() const { return impl_->truth; }
 const WorldConfig& World::config() const { return impl_->cfg; }
 
 const control::GaugeVec& World::gaugeBias() const { return impl_->bias; }
+
+std::shared_ptr<const World::State> World::saveState() const {
+  const auto& m = *impl_;
+  if (m.sensor_fault || m.resolver_fault) return nullptr;
+  for (int i = 0; i < m.dispatcher->getNumManifolds(); ++i) {
+    const btPersistentManifold* man = m.dispatcher->getManifoldByIndexInternal(i);
+    for (int p = 0; p < man->getNumContacts(); ++p) {
+      const btManifoldPoint& pt = man->getContactPoint(p);
+      if (pt.m_appliedImpulse != 0 || pt.m_appliedImpulseLateral1 != 0 ||
+          pt.m_appliedImpulseLateral2 != 0)
+        return nullptr;
+    }
+  }
+  auto s = std::make_shared<State>();
+  s->key = stateKey(m.cfg);
+  s->steps = m.steps;
+  s->q.resize(m.nj);
+  s->qd.resize(m.nj);
+  for (int i = 0; i < m.nj; ++i) {
+    s->q[i] = m.body->getJointPos(i);
+    s->qd[i] = m.body->getJointVel(i);
+  }
+  s->truth = m.truth;
+  s->tool_v = m.tool_v;
+  s->tool_w = m.tool_w;
+  s->tool_a = m.tool_a;
+  s->tool_wdot = m.tool_wdot;
+  s->contact_force_tool = m.contact_force_tool;
+  s->contact_torque_sensor = m.contact_torque_sensor;
+  s->gauss = m.gauss;
+  s->bias = m.bias;
+  s->next_set = m.next_set;
+  s->latest = m.latest;
+  s->have_set = m.have_set;
+  s->resolvers = m.resolvers;
+  return s;
+}
+
+bool World::restoreState(const State& s) {
+  auto& m = *impl_;
+  if (m.steps != 0 || s.q.size() != m.nj || s.key != stateKey(m.cfg)) return false;
+  for (int i = 0; i < m.nj; ++i) {
+    m.body->setJointPos(i, s.q[i]);
+    m.body->setJointVel(i, s.qd[i]);
+  }
+  // The links' cached frames and the tool collider's pose, as the saved world's last step left
+  // them (both are functions of the joint positions alone).
+  m.body->forwardKinematics(m.scratch_q, m.scratch_v);
+  m.body->updateCollisionObjectWorldTransforms(m.scratch_q, m.scratch_v);
+  m.steps = s.steps;
+  m.truth = s.truth;
+  m.tool_v = s.tool_v;
+  m.tool_w = s.tool_w;
+  m.tool_a = s.tool_a;
+  m.tool_wdot = s.tool_wdot;
+  m.contact_force_tool = s.contact_force_tool;
+  m.contact_torque_sensor = s.contact_torque_sensor;
+  m.gauss = s.gauss;
+  m.bias = s.bias;
+  m.next_set = s.next_set;
+  m.latest = s.latest;
+  m.have_set = s.have_set;
+  m.resolvers = s.resolvers;
+  return true;
+}
 
 }  // namespace forcelab::physics

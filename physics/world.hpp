@@ -57,6 +57,12 @@ struct WorldConfig {
   std::uint64_t seed = 1;
 };
 
+/// Everything in `cfg` a World's steps depend on, as bytes: two configurations of the same key
+/// build worlds that step alike (the arm by the parts the simulator reads: joints' origins, axes
+/// and inertials, the sensor and tool frames, the tool's inertial and collision shape; names,
+/// limits and visuals aside). The key of World::State.
+std::string stateKey(const WorldConfig& cfg);
+
 /// What the simulator knows that a controller never sees (for logs, tests and drawing).
 struct GroundTruth {
   VecJ q, qd;
@@ -106,6 +112,25 @@ class World {
   const WorldConfig& config() const;
   /// The sensor's fixed zero bias (counts per gauge, drawn once from the seed): ground truth only.
   const control::GaugeVec& gaugeBias() const;
+
+  /// The plant's whole dynamic state after some steps, to carry into another World of the same
+  /// configuration: Bullet's joint positions and velocities (and through them every link's and the
+  /// tool collider's pose), the tool's finite-difference velocities, the ground truth, the step
+  /// count (the clock), the resolvers, the sensor's noise stream, its bias and its 416 Hz phase
+  /// (the next set's index and the newest set). Immutable once saved; one State may seed any
+  /// number of worlds, on any thread.
+  struct State;
+  /// The present state, or nullptr when Bullet holds something a new world cannot be given: a
+  /// contact point that carries an impulse (the solver's warm start lives in the manifold) or a
+  /// plant fault on. A contact point without impulse (the tool within Bullet's contact threshold
+  /// of the surface, not pressing) is carried: the narrow phase finds it again at the next step
+  /// from the restored poses, and its zero impulse is all the solver would have kept.
+  std::shared_ptr<const State> saveState() const;
+  /// Makes this world continue exactly as the world `s` was saved from: true when it did. This
+  /// world must be new (no step yet: its Bullet objects are then as the saved world's were, the
+  /// manifold and the broad phase aside, which hold nothing the next step depends on) and built
+  /// from a configuration of the same stateKey(); otherwise returns false and changes nothing.
+  bool restoreState(const State& s);
 
   struct Impl;
 

@@ -252,6 +252,8 @@ struct Suite {
   ParseOptions parse;
   std::string out;
   bool keep_logs = false;
+  /// Scenarios of the same arm and world power up once (the workers share it; same bytes).
+  mutable PowerUpCache power_ups;
 
   Result run(const std::string& path) const {
     Result r;
@@ -271,7 +273,9 @@ struct Suite {
       return finish();
     }
     std::string err;
-    std::unique_ptr<Simulation> sim = Simulation::create(*sc, err);
+    Simulation::Options so;
+    so.power_ups = &power_ups;
+    std::unique_ptr<Simulation> sim = Simulation::create(*sc, err, so);
     if (!sim) {
       r.ran = true;
       r.failures.push_back(oneLine(err));

@@ -363,12 +363,49 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
     }
   }
 
-  sim->powerUp();
+  sim->powerUp(opt.power_ups);
   sim->restartRecord();
   return sim;
 }
 
-void Simulation::powerUp() {
+std::shared_ptr<const PowerUpCache::Entry> PowerUpCache::find(const std::string& key) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = map_.find(key);
+  return it == map_.end() ? nullptr : it->second;
+}
+
+void PowerUpCache::store(const std::string& key, std::shared_ptr<const Entry> e) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (map_.size() >= kCapacity) map_.clear();
+  map_[key] = std::move(e);
+}
+
+long PowerUpCache::restored() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return restored_;
+}
+long PowerUpCache::simulated() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return simulated_;
+}
+long PowerUpCache::refused() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return refused_;
+}
+
+void Simulation::powerUp(PowerUpCache* cache) {
+  std::string key;
+  if (cache != nullptr) {
+    key = physics::stateKey(world_->config());
+    if (auto e = cache->find(key); e && world_->restoreState(*e->world)) {
+      {
+        std::lock_guard<std::mutex> lock(cache->mu_);
+        ++cache->restored_;
+      }
+      startAfterPowerUp(e->sets);
+      return;
+    }
+  }
   // The arm powers up on its joint brakes (the plant's hardware, not the controller): the sensor
   // is zeroed at rest before control starts, as on the real arm. Without this the start-up bias
   // would include the tool's inertial force while the arm accelerates.
@@ -377,8 +414,7 @@ void Simulation::powerUp() {
   // stable at any physics rate above 200 Hz). With an inaccurate actuator (torque_scale < 1) they
   // settle a little below q0; the bias is averaged over the last 0.2 s, when the arm is at rest (an
   // arm still ringing would put the tool's inertial force into the bias). A stop signal ends it
-  // early (the run will not start).
-  constexpr double kBrakeTime = kPowerUpBrakeS, kBiasFrom = kPowerUpBrakeS - kPowerUpBiasS;  // s
+  // early (the run will not start, and nothing is kept).
   constexpr double kOmega = 60;  // rad/s
   const VecJ q0 = sc_.arm.q0;
   control::ArmData d = control::makeData(model_);
@@ -386,26 +422,52 @@ void Simulation::powerUp() {
   const VecJ inertia = d.M.diagonal();
   const VecJ kb = inertia * (kOmega * kOmega);
   const VecJ db = inertia * (2 * kOmega);
-  control::GaugeVec sum = control::GaugeVec::Zero();
-  int n = 0;
-  control::StrainGaugeSet last;
-  const int steps = static_cast<int>(std::lround(kBrakeTime / world_->dt()));
+  auto e = std::make_shared<PowerUpCache::Entry>();
+  const int steps = static_cast<int>(std::lround(kPowerUpBrakeS / world_->dt()));
+  // At most one set a step, and one a sensor period (a bound for the reserve only).
+  e->sets.reserve(static_cast<std::size_t>(
+      std::min<double>(steps, std::ceil(kPowerUpBrakeS * sc_.rates.sensor) + 2)));
+  bool complete = true;
+  bool have = false;
+  std::uint64_t seq = 0;
   for (int k = 0; k < steps; ++k) {
     if (k == steps / 2) stop_signals::testPause("power-up");
-    if (stop_signals::requested()) break;
+    if (stop_signals::requested()) {
+      complete = false;
+      break;
+    }
     const physics::GroundTruth& tr = world_->truth();
     control::gravity(model_, d, tr.q);
     world_->step(d.g + kb.cwiseProduct(q0 - tr.q) - db.cwiseProduct(tr.qd));
     control::StrainGaugeSet g;
-    if (world_->latestGauges(g) && (!any_set_ || g.seq != last_seq_)) {
-      any_set_ = true;
-      last_seq_ = g.seq;
-      stack_.sensor().onSet(g);
-      if (world_->time() > kBiasFrom && stack_.sensor().newest().seq == g.seq) {
-        sum += g.counts;
-        ++n;
-        last = g;
-      }
+    if (world_->latestGauges(g) && (!have || g.seq != seq)) {
+      have = true;
+      seq = g.seq;
+      e->sets.push_back({g, world_->time()});
+    }
+  }
+  if (cache != nullptr && complete) {
+    e->world = world_->saveState();
+    std::lock_guard<std::mutex> lock(cache->mu_);
+    ++(e->world ? cache->simulated_ : cache->refused_);
+  }
+  startAfterPowerUp(e->sets);
+  if (cache != nullptr && e->world) cache->store(key, std::move(e));
+}
+
+void Simulation::startAfterPowerUp(const std::vector<PowerUpCache::Entry::Set>& sets) {
+  constexpr double kBiasFrom = kPowerUpBrakeS - kPowerUpBiasS;  // s
+  control::GaugeVec sum = control::GaugeVec::Zero();
+  int n = 0;
+  control::StrainGaugeSet last;
+  for (const PowerUpCache::Entry::Set& s : sets) {
+    any_set_ = true;
+    last_seq_ = s.set.seq;
+    stack_.sensor().onSet(s.set);
+    if (s.world_t > kBiasFrom && stack_.sensor().newest().seq == s.set.seq) {
+      sum += s.set.counts;
+      ++n;
+      last = s.set;
     }
   }
   world_t0_ = world_->time();

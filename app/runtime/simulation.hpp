@@ -10,6 +10,7 @@
 
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,6 +70,41 @@ struct SessionRecord {
   long first_cycle = 0;  // cycle the record starts at (a reset starts a new one)
 };
 
+/// Power-ups kept between runs, for a program that builds many runs of one arm and world (a
+/// sweep's workers, forcelab test): the first run of a plant powers up on its brakes as always and
+/// leaves its powered-up state here; a later run of a plant with the same physics::stateKey() (the
+/// same arm, q0, surface, actuator, sensor and its noise, physics rate and seed) gets that state
+/// in its new world instead of simulating the 0.5 s again, and its log is the same byte for byte
+/// (tests/app/test_power_up.cpp). Thread-safe; bounded (kCapacity power-ups, then it starts
+/// afresh).
+class PowerUpCache {
+ public:
+  /// What a power-up leaves: the world's state at its end and every new strain-gauge set the
+  /// controller's sensor port received during it, with the simulator's time when it arrived.
+  struct Entry {
+    std::shared_ptr<const physics::World::State> world;
+    struct Set {
+      control::StrainGaugeSet set;
+      double world_t = 0;
+    };
+    std::vector<Set> sets;
+  };
+  static constexpr std::size_t kCapacity = 256;
+  std::shared_ptr<const Entry> find(const std::string& key) const;
+  void store(const std::string& key, std::shared_ptr<const Entry> e);
+  /// Runs that took a kept power-up, that simulated theirs, and whose power-up could not be
+  /// kept (physics::World::saveState() refused it: a contact carrying force at its end).
+  long restored() const;
+  long simulated() const;
+  long refused() const;
+
+ private:
+  friend class Simulation;
+  mutable std::mutex mu_;
+  std::map<std::string, std::shared_ptr<const Entry>> map_;
+  long restored_ = 0, simulated_ = 0, refused_ = 0;
+};
+
 class Simulation {
  public:
   struct Options {
@@ -78,6 +114,8 @@ class Simulation {
     /// The run locks its memory (mlockall: --realtime, the desktop app): said in the message
     /// when the log does not fit in memory.
     bool locks_memory = false;
+    /// Power-ups to take from and keep in (nullptr: this run simulates its own).
+    PowerUpCache* power_ups = nullptr;
   };
 
   /// Builds everything the run needs (the world, the controller, every strategy the scenario's
@@ -190,7 +228,10 @@ class Simulation {
                                        // applied (the destructor frees any never applied)
   };
   class SessionInput;
-  void powerUp();
+  void powerUp(PowerUpCache* cache);
+  /// The controller's side of a power-up: the sensor port gets each new set in order, the bias
+  /// is averaged over the sets of the last kPowerUpBiasS that the port took, and the stack starts.
+  void startAfterPowerUp(const std::vector<PowerUpCache::Entry::Set>& sets);
   void noteApplied(const act::Action& a) noexcept;
 
   Scenario sc_;

@@ -43,7 +43,9 @@ PointResult Runner::run(std::size_t index, const std::string& logs_dir) const {
       parseScenarioText(base_text_, spec_.scenario_path, asset_dir_, se, po);
   if (!sc) return invalid(se.str());
   std::string err;
-  std::unique_ptr<Simulation> sim = Simulation::create(*sc, err);
+  Simulation::Options so;
+  so.power_ups = &power_ups_;
+  std::unique_ptr<Simulation> sim = Simulation::create(*sc, err, so);
   if (!sim) return invalid(oneLine(err));
   while (!sim->finished()) {
     // A sweep point runs to its end unless the user interrupts (checked every 1024 cycles).

@@ -3,7 +3,9 @@
 // own their world. A point is a pure function of (spec, index): results do not depend on the
 // number of workers, nor on which shard or machine ran it. A worker keeps only the metrics of a
 // run (its log ring is freed with the run) unless logs are asked for; the parsed URDF is shared
-// between points through loadArmCached.
+// between points through loadArmCached, and the workers share the powered-up plants through a
+// PowerUpCache (a point whose arm and world were powered up before starts from that state, with
+// the same bytes).
 #pragma once
 
 #include <array>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "app/analysis/metrics.hpp"
+#include "app/runtime/simulation.hpp"
 #include "app/sweep/pool.hpp"
 #include "app/sweep/spec.hpp"
 
@@ -53,11 +56,14 @@ class Runner {
   bool runAll(const RunOptions& opt, std::vector<PointResult>& results, std::string& err) const;
 
   [[nodiscard]] const std::vector<int>& metricAxes() const { return metric_axes_; }
+  /// The power-ups the points have kept and taken.
+  [[nodiscard]] const PowerUpCache& powerUps() const { return power_ups_; }
 
  private:
   const Spec& spec_;
   std::string base_text_, asset_dir_;
   std::vector<int> metric_axes_;
+  mutable PowerUpCache power_ups_;  // thread-safe
 };
 
 }  // namespace forcelab::app::sweep

@@ -1,7 +1,8 @@
 // Sweep speed: runs per second of the default press scenario (4 s, as shipped) through the sweep
 // runner at 1 and 2 workers, and what a point costs beyond its simulated cycles (the scenario
 // parsed with the point's overrides, the URDF from the cache, the Simulation built with its 0.5 s
-// power-up on the brakes, and the metrics from the log ring).
+// power-up on the brakes, or with the power-up restored as the sweep's workers do, and the
+// metrics from the log ring).
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -75,6 +76,29 @@ void BM_sweep_point_setup(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_sweep_point_setup)->Unit(benchmark::kMillisecond);
+
+/// The same set-up as a sweep's worker does it: the power-up restored from the worker's
+/// PowerUpCache (kept by the first point of this arm and world) instead of simulated again.
+void BM_sweep_point_setup_kept(benchmark::State& state) {
+  const app::sweep::Spec spec = pressSpec(1);
+  const std::string text = pressText();
+  app::PowerUpCache cache;
+  app::Simulation::Options so;
+  so.power_ups = &cache;
+  for (auto _ : state) {
+    app::ParseOptions po;
+    po.overrides = spec.overrides(0);
+    app::ScenarioError se;
+    auto sc = app::parseScenarioText(text, spec.scenario_path, kAssets, se, po);
+    std::string err;
+    auto sim = sc ? app::Simulation::create(*sc, err, so) : nullptr;
+    if (!sim) state.SkipWithError("create");
+    benchmark::DoNotOptimize(sim.get());
+  }
+  state.counters["restored"] = static_cast<double>(cache.restored());
+  state.counters["simulated"] = static_cast<double>(cache.simulated());
+}
+BENCHMARK(BM_sweep_point_setup_kept)->Unit(benchmark::kMillisecond);
 
 /// Of that set-up, the part before the Simulation: parsing the scenario with the overrides.
 void BM_sweep_point_parse(benchmark::State& state) {

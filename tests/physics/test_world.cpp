@@ -589,5 +589,60 @@ TEST(PhysicsWorld, SameSeedIsBitIdenticalDifferentSeedDiffersInGaugeNoise) {
   EXPECT_GT((ga - gc).norm(), 0.1);  // noise of ~1 count per gauge and a different bias
 }
 
+// A state saved after some steps and restored into a new world of the same configuration
+// continues bit for bit: the tool held 2 mm above the table (the sweeps' press_near distance: the
+// broad phase pairs tool and table, and Bullet's manifold may keep a point without impulse), then
+// pressed into it with 8 N, both worlds stepping alike. Exact equality: the claim is that nothing
+// the steps depend on is left out.
+TEST(PhysicsWorld, SavedStateContinuesBitIdenticallyInANewWorld) {
+  WorldConfig cfg = baseConfig();
+  cfg.surface.position.z() = toolZAtQ0() - 0.002;
+  cfg.seed = 7;
+  Model model(cfg);
+  World a(cfg);
+  for (int k = 0; k < 1500; ++k) a.step(model.pushTorque(a.truth(), Vec6::Zero()));
+  const auto saved = a.saveState();
+  ASSERT_NE(saved, nullptr) << "a tool at rest over the table carries no impulse";
+  World b(cfg);
+  ASSERT_TRUE(b.restoreState(*saved));
+  EXPECT_EQ(b.time(), a.time());
+  Vec6 F = Vec6::Zero();
+  F[2] = -8.0;
+  bool touched = false;
+  for (int k = 0; k < 3000; ++k) {
+    a.step(model.pushTorque(a.truth(), F));
+    b.step(model.pushTorque(b.truth(), F));
+    const GroundTruth &ta = a.truth(), &tb = b.truth();
+    for (int i = 0; i < 6; ++i) {
+      ASSERT_EQ(ta.q[i], tb.q[i]) << "step " << k << " joint " << i + 1;
+      ASSERT_EQ(ta.qd[i], tb.qd[i]) << "step " << k << " joint " << i + 1;
+      ASSERT_EQ(ta.contact_wrench_task[i], tb.contact_wrench_task[i]) << "step " << k;
+    }
+    ASSERT_EQ(ta.contact, tb.contact) << "step " << k;
+    touched = touched || ta.contact;
+    control::StrainGaugeSet ga, gb;
+    ASSERT_EQ(a.latestGauges(ga), b.latestGauges(gb));
+    ASSERT_EQ(ga.seq, gb.seq) << "step " << k;
+    ASSERT_EQ(ga.t, gb.t) << "step " << k;
+    for (int g = 0; g < control::kGauges; ++g)
+      ASSERT_EQ(ga.counts[g], gb.counts[g]) << "step " << k;
+    ASSERT_EQ(a.readResolvers().seq, b.readResolvers().seq);
+  }
+  EXPECT_TRUE(touched);
+  // Pressing, the manifold's point carries the solver's warm start: no state to carry.
+  EXPECT_EQ(a.saveState(), nullptr);
+  // Only a new world of the same configuration takes a state.
+  EXPECT_FALSE(a.restoreState(*saved)) << "a world that has stepped";
+  WorldConfig other = cfg;
+  other.seed = 8;
+  World c(other);
+  EXPECT_FALSE(c.restoreState(*saved)) << "another seed";
+  EXPECT_EQ(c.time(), 0.0);
+  EXPECT_NE(stateKey(other), stateKey(cfg));
+  other = cfg;
+  other.arm.joints[2].inertial.mass *= 1.0 + 1e-12;
+  EXPECT_NE(stateKey(other), stateKey(cfg)) << "another arm";
+}
+
 }  // namespace
 }  // namespace forcelab::physics
