@@ -38,12 +38,21 @@ void analyseLimit(const Vec6& Kv, const CycleState& s, ArmData& d, std::uint8_t 
   lim.Q.setZero();
   lim.active = false;
   massMatrix(*s.model, d);
-  const Eigen::LLT<MatJ> llt(d.M);
-  if (llt.info() != Eigen::Success) return;
-  // Lambda^-1 = Jt D^-1 Jt^T = X^T X with X = L^-1 Jt^T.
-  const Jac X = llt.matrixL().solve(d.Jt.transpose().eval()).transpose();
+  // Lambda^-1 = Jt D^-1 Jt^T: on six joints through the fixed-size inverse of D (Cholesky6) and
+  // fixed-size products; otherwise X^T X with X = L^-1 Jt^T (coefficient-wise products: at these
+  // sizes Eigen's blocked kernels cost more than the arithmetic).
   Mat6 Li;
-  Li.noalias() = X * X.transpose();
+  if (d.M.rows() == 6) {
+    Cholesky6 c;
+    if (!c.compute(Mat6(d.M))) return;
+    const Mat6 J = d.Jt;
+    Li.noalias() = J * c.inverse() * J.transpose();
+  } else {
+    const Eigen::LLT<MatJ> llt(d.M);
+    if (llt.info() != Eigen::Success) return;
+    const Jac X = llt.matrixL().solve(d.Jt.transpose().eval()).transpose();
+    Li = X.lazyProduct(X.transpose());
+  }
   for (int i = 0; i < kAxes; ++i) {
     if (((free >> i) & 1u) == 0) {
       Li.row(i).setZero();
@@ -59,8 +68,11 @@ void analyseLimit(const Vec6& Kv, const CycleState& s, ArmData& d, std::uint8_t 
   P.bottomRightCorner<3, 3>().noalias() = R.transpose() * Li.bottomRightCorner<3, 3>() * R;
   const Vec6 k = Kv.cwiseMax(0.0).cwiseSqrt();
   P = k.asDiagonal() * P * k.asDiagonal();
-  // Gershgorin: every eigenvalue of P is at most its largest row sum of magnitudes.
-  if (!(P.cwiseAbs().rowwise().sum().maxCoeff() > s.mode_damping_limit)) return;
+  // Two cheap upper bounds of P's largest eigenvalue: Gershgorin's (the largest row sum of
+  // magnitudes) and the Frobenius norm (P is symmetric positive semidefinite). Below the limit,
+  // no mode is above it.
+  const double bound = std::min(P.cwiseAbs().rowwise().sum().maxCoeff(), P.norm());
+  if (!(bound > s.mode_damping_limit)) return;
   const Eigen::SelfAdjointEigenSolver<Mat6> es(P);
   if (es.info() != Eigen::Success) return;
   Vec6 r;

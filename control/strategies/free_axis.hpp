@@ -32,9 +32,9 @@
 // diag(s) U^T: the same torques as the joint-space form (D's Cholesky factor, two triangular
 // solves and an n x n eigenproblem, then a joint-rate solve for the error) with none of the
 // joint-space work. Two rules keep its cost off the cycle:
-// - Gershgorin's bound on P (its largest row sum of magnitudes) is cheap and exact as a test: no
-//   mode can be above the limit when the bound is below it, and then there is no eigenproblem and
-//   Q = 0. Pressing at the start pose (z force-controlled) the bound holds.
+// - Two upper bounds of P's largest eigenvalue are cheap and exact as a test, Gershgorin's (its
+//   largest row sum of magnitudes) and P's Frobenius norm: no mode can be above the limit when
+//   the smaller is below it, and then there is no eigenproblem and Q = 0.
 // - The analysis runs on the interpolator process's ticks (CycleState::interp_tick, 150 Hz at
 //   every control rate: every second cycle at 300 Hz, every 133rd at 20 kHz), and the cycles in
 //   between apply the held Q in the tool's present axes. The modes are functions of the pose, and
