@@ -638,6 +638,15 @@ SessionSummary DesktopApp::sessionSummary() const {
   ss.window_h = window_h_;
   ss.display_w = display_w_;
   ss.display_h = display_h_;
+  if (const TimingStats* ts = run_.live ? run_.live->timing() : nullptr) {
+    ss.loop.cycles = ts->cycles.load();
+    ss.loop.overruns = ts->overruns.load();
+    ss.loop.missed = ts->missed.load();
+    ss.loop.jitter_p50_us = ts->jitter_us.percentile(0.50);
+    ss.loop.jitter_p99_us = ts->jitter_us.percentile(0.99);
+    ss.loop.jitter_p999_us = ts->jitter_us.percentile(0.999);
+    ss.loop.jitter_max_us = ts->jitter_us.max();
+  }
   return ss;
 }
 

@@ -82,6 +82,15 @@ std::string summaryJson(const Simulation& sim, const SessionSummary* session,
     s["ui_fps"] = session->ui_fps;
     s["window"] = {session->window_w, session->window_h};
     s["display"] = {session->display_w, session->display_h};
+    const SessionSummary::Loop& l = session->loop;
+    s["loop"] = {{"cycles", l.cycles},
+                 {"overruns", l.overruns},
+                 {"missed", l.missed},
+                 {"jitter_us",
+                  {{"p50", l.jitter_p50_us},
+                   {"p99", l.jitter_p99_us},
+                   {"p999", l.jitter_p999_us},
+                   {"max", l.jitter_max_us}}}};
     j["session"] = s;
   }
   return j.dump(2) + "\n";

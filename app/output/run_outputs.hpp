@@ -1,6 +1,7 @@
 // What a run writes: DIR/log.csv (app/output/log_csv.hpp) and DIR/summary.json.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,13 @@ struct SessionSummary {
   double window_s = 0;
   double ui_frame_ms = 0, ui_fps = 0;
   int window_w = 0, window_h = 0, display_w = 0, display_h = 0;
+  /// The control thread over the whole session (its TimingStats): cycles, overruns, deadlines
+  /// missed after them, and the period jitter's percentiles (start - deadline).
+  struct Loop {
+    std::uint64_t cycles = 0, overruns = 0, missed = 0;
+    double jitter_p50_us = 0, jitter_p99_us = 0, jitter_p999_us = 0, jitter_max_us = 0;
+  };
+  Loop loop;
 };
 
 /// The run's expectations as judged (app/analysis/run_judge.hpp), for summary.json.

@@ -5,8 +5,8 @@ find_package(benchmark REQUIRED)
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT TARGET forcelab_ui)  # the UI frame benchmark needs the UI (FORCELAB_BUILD_UI=OFF)
-  list(FILTER _src EXCLUDE REGEX "bench_ui\\.cpp$")
+if(NOT TARGET forcelab_ui)  # the UI benchmarks need the UI (FORCELAB_BUILD_UI=OFF)
+  list(FILTER _src EXCLUDE REGEX "bench_(ui|desktop)\\.cpp$")
 endif()
 add_executable(forcelab_bench ${_src})
 target_link_libraries(forcelab_bench PRIVATE forcelab_app_core benchmark::benchmark PkgConfig::KDL
@@ -14,3 +14,6 @@ target_link_libraries(forcelab_bench PRIVATE forcelab_app_core benchmark::benchm
 target_include_directories(forcelab_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(forcelab_bench SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 target_compile_definitions(forcelab_bench PRIVATE FORCELAB_ASSET_DIR="${FORCELAB_ASSET_DIR}")
+# bench_desktop.cpp runs the real desktop app.
+target_compile_definitions(forcelab_bench PRIVATE FORCELAB_BIN="$<TARGET_FILE:forcelab>")
+add_dependencies(forcelab_bench forcelab)
