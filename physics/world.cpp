@@ -672,6 +672,30 @@ const WorldConfig& World::config() const { return impl_->cfg; }
 
 const control::GaugeVec& World::gaugeBias() const { return impl_->bias; }
 
+namespace {
+
+/// The plant's state outside Bullet, from a world's Impl into a State or back (the same names in
+/// both): one list for saveState() and restoreState().
+template <class From, class To>
+void copyDynamic(const From& f, To& t) {
+  t.steps = f.steps;
+  t.truth = f.truth;
+  t.tool_v = f.tool_v;
+  t.tool_w = f.tool_w;
+  t.tool_a = f.tool_a;
+  t.tool_wdot = f.tool_wdot;
+  t.contact_force_tool = f.contact_force_tool;
+  t.contact_torque_sensor = f.contact_torque_sensor;
+  t.gauss = f.gauss;
+  t.bias = f.bias;
+  t.next_set = f.next_set;
+  t.latest = f.latest;
+  t.have_set = f.have_set;
+  t.resolvers = f.resolvers;
+}
+
+}  // namespace
+
 std::shared_ptr<const World::State> World::saveState() const {
   const auto& m = *impl_;
   if (m.sensor_fault || m.resolver_fault) return nullptr;
@@ -686,26 +710,13 @@ std::shared_ptr<const World::State> World::saveState() const {
   }
   auto s = std::make_shared<State>();
   s->key = stateKey(m.cfg);
-  s->steps = m.steps;
   s->q.resize(m.nj);
   s->qd.resize(m.nj);
   for (int i = 0; i < m.nj; ++i) {
     s->q[i] = m.body->getJointPos(i);
     s->qd[i] = m.body->getJointVel(i);
   }
-  s->truth = m.truth;
-  s->tool_v = m.tool_v;
-  s->tool_w = m.tool_w;
-  s->tool_a = m.tool_a;
-  s->tool_wdot = m.tool_wdot;
-  s->contact_force_tool = m.contact_force_tool;
-  s->contact_torque_sensor = m.contact_torque_sensor;
-  s->gauss = m.gauss;
-  s->bias = m.bias;
-  s->next_set = m.next_set;
-  s->latest = m.latest;
-  s->have_set = m.have_set;
-  s->resolvers = m.resolvers;
+  copyDynamic(m, *s);
   return s;
 }
 
@@ -720,20 +731,7 @@ bool World::restoreState(const State& s) {
   // them (both are functions of the joint positions alone).
   m.body->forwardKinematics(m.scratch_q, m.scratch_v);
   m.body->updateCollisionObjectWorldTransforms(m.scratch_q, m.scratch_v);
-  m.steps = s.steps;
-  m.truth = s.truth;
-  m.tool_v = s.tool_v;
-  m.tool_w = s.tool_w;
-  m.tool_a = s.tool_a;
-  m.tool_wdot = s.tool_wdot;
-  m.contact_force_tool = s.contact_force_tool;
-  m.contact_torque_sensor = s.contact_torque_sensor;
-  m.gauss = s.gauss;
-  m.bias = s.bias;
-  m.next_set = s.next_set;
-  m.latest = s.latest;
-  m.have_set = s.have_set;
-  m.resolvers = s.resolvers;
+  copyDynamic(s, m);
   return true;
 }
 

@@ -60,31 +60,12 @@ void BM_sweep_runs(benchmark::State& state) {
 BENCHMARK(BM_sweep_runs)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// Set-up of a point: its scenario parsed from the base text with its overrides (the URDF from
-/// loadArmCached) and the Simulation built, including the 0.5 s power-up on the brakes.
-void BM_sweep_point_setup(benchmark::State& state) {
+/// loadArmCached) and the Simulation built, with the power-up from `cache` when there is one.
+void pointSetup(benchmark::State& state, app::PowerUpCache* cache) {
   const app::sweep::Spec spec = pressSpec(1);
   const std::string text = pressText();
-  for (auto _ : state) {
-    app::ParseOptions po;
-    po.overrides = spec.overrides(0);
-    app::ScenarioError se;
-    auto sc = app::parseScenarioText(text, spec.scenario_path, kAssets, se, po);
-    std::string err;
-    auto sim = sc ? app::Simulation::create(*sc, err) : nullptr;
-    if (!sim) state.SkipWithError("create");
-    benchmark::DoNotOptimize(sim.get());
-  }
-}
-BENCHMARK(BM_sweep_point_setup)->Unit(benchmark::kMillisecond);
-
-/// The same set-up as a sweep's worker does it: the power-up restored from the worker's
-/// PowerUpCache (kept by the first point of this arm and world) instead of simulated again.
-void BM_sweep_point_setup_kept(benchmark::State& state) {
-  const app::sweep::Spec spec = pressSpec(1);
-  const std::string text = pressText();
-  app::PowerUpCache cache;
   app::Simulation::Options so;
-  so.power_ups = &cache;
+  so.power_ups = cache;
   for (auto _ : state) {
     app::ParseOptions po;
     po.overrides = spec.overrides(0);
@@ -95,6 +76,17 @@ void BM_sweep_point_setup_kept(benchmark::State& state) {
     if (!sim) state.SkipWithError("create");
     benchmark::DoNotOptimize(sim.get());
   }
+}
+
+/// A point's set-up with its 0.5 s power-up on the brakes simulated.
+void BM_sweep_point_setup(benchmark::State& state) { pointSetup(state, nullptr); }
+BENCHMARK(BM_sweep_point_setup)->Unit(benchmark::kMillisecond);
+
+/// The same set-up as a sweep's worker does it: the power-up restored from the worker's
+/// PowerUpCache (kept by the first point of this arm and world) instead of simulated again.
+void BM_sweep_point_setup_kept(benchmark::State& state) {
+  app::PowerUpCache cache;
+  pointSetup(state, &cache);
   state.counters["restored"] = static_cast<double>(cache.restored());
   state.counters["simulated"] = static_cast<double>(cache.simulated());
 }
