@@ -4,9 +4,13 @@
 // an open-ended desktop session sizes it in memory (log.memory_mb) and keeps the newest rows.
 //
 // Another thread may read the rows while the control thread appends (Export CSV while the arm
-// runs): rows are stored as 64-bit words through std::atomic_ref and the count of rows written is
-// published with release order, so a reader copies a row and then checks, seqlock fashion, that
-// the writer has not lapped it meanwhile. The writer never waits.
+// runs): rows are stored as 64-bit words through std::atomic_ref, seqlock fashion with two
+// counters. The writer bumps `started` before it writes a row's words (a release fence between)
+// and publishes `written` after them; a reader copies a row's words, then (an acquire fence
+// between) reads `started`: if the writer had begun overwriting that row's slot, the copy may mix
+// two rows and is refused. (Checking `written` alone, as before issue 18, missed the write under
+// way: once the ring had wrapped, the oldest row could be read while it was being overwritten.)
+// The writer never waits.
 #pragma once
 
 #include <atomic>
@@ -66,6 +70,7 @@ class RunLog {
     cap_ = rows > 0 ? rows : 1;
     words_ = Words(cap_ * kWords);
     written_.store(0, std::memory_order_relaxed);
+    started_.store(0, std::memory_order_relaxed);
   }
   /// Control thread: appends one row (overwriting the oldest once the ring is full) while
   /// recording; no allocation, no lock.
@@ -74,6 +79,9 @@ class RunLog {
     const std::uint64_t w = written_.load(std::memory_order_relaxed);
     std::uint64_t buf[kWords];
     std::memcpy(buf, &r, sizeof(LogRow));
+    // Row w overwrites row w - cap_: say so before touching its words.
+    started_.store(w + 1, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_release);
     std::uint64_t* slot = words_.data() + (w % cap_) * kWords;
     for (std::size_t i = 0; i < kWords; ++i)
       std::atomic_ref<std::uint64_t>(slot[i]).store(buf[i], std::memory_order_relaxed);
@@ -102,7 +110,8 @@ class RunLog {
   }
 
   /// Any thread: copies row `index` (absolute) into `out`. False when the ring no longer holds it
-  /// (overwritten before or during the copy) or it was not written yet.
+  /// (overwritten, or being overwritten, before or during the copy) or it was not written yet: a
+  /// row it returns is whole, never one the writer was writing.
   bool read(std::uint64_t index, LogRow& out) const noexcept {
     if (index >= written()) return false;
     std::uint64_t buf[kWords];
@@ -111,8 +120,9 @@ class RunLog {
       buf[i] = std::atomic_ref<std::uint64_t>(const_cast<std::uint64_t&>(slot[i]))
                    .load(std::memory_order_relaxed);
     std::atomic_thread_fence(std::memory_order_acquire);
-    const std::uint64_t w = written_.load(std::memory_order_relaxed);
-    if (w > cap_ && index < w - cap_) return false;  // lapped while we copied
+    // Any word of a newer row in the copy means the writer's `started` for it is visible now.
+    const std::uint64_t s = started_.load(std::memory_order_relaxed);
+    if (s > cap_ && index < s - cap_) return false;  // overwritten, or being overwritten
     std::memcpy(&out, buf, sizeof(LogRow));
     return true;
   }
@@ -142,6 +152,7 @@ class RunLog {
   Words words_;
   std::size_t cap_ = 0;
   std::atomic<std::uint64_t> written_{0};
+  std::atomic<std::uint64_t> started_{0};  // rows whose write has begun (>= written_)
   std::atomic<bool> recording_{true};
 };
 
