@@ -17,15 +17,20 @@ std::string summaryJson(const Simulation& sim, const SessionSummary* session) {
   nlohmann::ordered_json j;
   j["controller"] = sim.activeController();
   j["controllers"] = sim.controllersUsed();
-  j["duration"] = sim.scenario().duration;
+  // A scenario run's duration is the scenario's; a desktop session's is its own simulated length
+  // (it runs until the window closes), and its wall time leaves out the time it spent paused.
+  const bool is_session = sim.mode() == RunMode::kSession;
+  const double sim_s = static_cast<double>(st.cycles) / sim.scenario().rates.control;
+  j["duration"] = is_session ? sim_s : sim.scenario().duration;
   j["cycles"] = st.cycles;
   j["overruns"] = st.overruns;
   j["cycle_us"] = {{"mean", st.cycle_us.mean()},
                    {"p99", st.cycle_us.percentile(0.99)},
                    {"max", st.cycle_us.max()}};
-  const double sim_s = static_cast<double>(st.cycles) / sim.scenario().rates.control;
   j["wall_s"] = st.wall_s;
-  j["realtime_factor"] = st.wall_s > 0 ? sim_s / st.wall_s : 0.0;
+  const double running_s = st.wall_s - st.paused_s;
+  j["realtime_factor"] = running_s > 0 ? sim_s / running_s : 0.0;
+  if (is_session) j["paused_s"] = st.paused_s;
   j["mode_switches"] = st.mode_switches;
   j["contact_losses"] = st.contact_losses;
   j["max_force"] = st.max_force;

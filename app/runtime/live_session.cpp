@@ -34,6 +34,9 @@ bool LiveSession::start(bool stop_at_end, std::string& err, bool quiet) {
   // period: sleep until 20 us before the deadline, then spin.
   if (pc.rate_hz >= 2000) pc.spin_us = 20;
   thread_ = std::make_unique<PeriodicThread>(pc);
+  started_at_ = Clock::now();
+  if (paused_) paused_at_ = started_at_;
+  timing_ = true;
   return thread_->start([this](const CycleInfo&) { return work(); },
                         [this](std::uint64_t) {
                           act::Action a = act::SafetyStop{control::SafetyReason::kWatchdog};
@@ -46,13 +49,33 @@ void LiveSession::stop() {
   if (!thread_ || !sim_) return;
   thread_->requestStop();
   thread_->join();
-  sim_->stats().overruns = static_cast<long>(thread_->stats().overruns.load());
+  noteEnd();
 }
 
 void LiveSession::join() {
   if (!thread_ || !sim_) return;
   thread_->join();
+  noteEnd();
+}
+
+void LiveSession::noteEnd() {
   sim_->stats().overruns = static_cast<long>(thread_->stats().overruns.load());
+  if (!timing_) return;  // the first end after start() counts
+  timing_ = false;
+  const auto now = Clock::now();
+  RunStats& st = sim_->stats();
+  st.wall_s += std::chrono::duration<double>(now - started_at_).count();
+  if (paused_) st.paused_s += std::chrono::duration<double>(now - paused_at_).count();
+}
+
+void LiveSession::pause(bool on) noexcept {
+  if (on == paused_) return;
+  const auto now = Clock::now();
+  if (on)
+    paused_at_ = now;
+  else if (timing_)
+    sim_->stats().paused_s += std::chrono::duration<double>(now - paused_at_).count();
+  paused_ = on;
 }
 
 bool LiveSession::requestSwitch(const control::StrategyInfo& info, const control::ParamValues& p) {
@@ -126,7 +149,7 @@ void LiveSession::apply(Request& r) noexcept {
               },
               x);
         } else if constexpr (std::is_same_v<T, req::Pause>) {
-          paused_ = x.on;
+          pause(x.on);
         } else if constexpr (std::is_same_v<T, req::Step>) {
           step_once_ = true;
         } else if constexpr (std::is_same_v<T, req::Stop>) {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <string>
 #include <variant>
@@ -104,9 +105,11 @@ class LiveSession {
   /// Starts the periodic thread at the scenario's control rate. `stop_at_end`: the thread ends
   /// when a scenario run reaches its duration (headless --realtime); a session runs until stop().
   bool start(bool stop_at_end, std::string& err, bool quiet = false);
-  /// Asks the thread to stop after the present cycle and joins it.
+  /// Asks the thread to stop after the present cycle and joins it. The simulation's stats then
+  /// hold the session's own wall time (wall_s, from start() to the thread's end) and the part of
+  /// it spent paused (paused_s): summary.json's figures.
   void stop();
-  /// Waits for the thread to end by itself.
+  /// Waits for the thread to end by itself (stats as for stop()).
   void join();
   bool running() const { return thread_ && thread_->running(); }
 
@@ -146,6 +149,8 @@ class LiveSession {
   void publish() noexcept;
   void mark(Marker::Kind k, std::uint8_t reason = 0) noexcept;
   void passRetired() noexcept;
+  void pause(bool on) noexcept;
+  void noteEnd();
 
   std::unique_ptr<Simulation> sim_;
   std::unique_ptr<PeriodicThread> thread_;
@@ -156,6 +161,9 @@ class LiveSession {
   TelemetryRing<Marker, 256> markers_;
   control::Strategy* pending_retired_ = nullptr;
   bool paused_ = false, step_once_ = false, stop_at_end_ = true;
+  // The session's wall clock (summary.json's wall_s and paused_s).
+  std::chrono::steady_clock::time_point started_at_{}, paused_at_{};
+  bool timing_ = false;
   control::SafetyReason last_safety_ = control::SafetyReason::kNone;
   std::uint64_t rejected_ = 0;
   std::atomic<bool> stop_{false};

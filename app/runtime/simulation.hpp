@@ -45,7 +45,10 @@ struct RunStats {
   double max_force = 0;  // N, largest true contact force norm
   std::optional<control::SafetyReason> safety;
   double safety_t = 0;  // s, controller clock of the first safety stop
+  /// s of wall time the run took: a headless run's, or a live session's from the control
+  /// thread's start to its stop (LiveSession).
   double wall_s = 0;
+  double paused_s = 0;  // s of wall_s a live session spent paused
 };
 
 /// A session's record of what the operator did, for --record-session: every reader sample that
