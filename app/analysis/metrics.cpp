@@ -105,12 +105,20 @@ AxisMetrics axisMetrics(const RunSignals& s, int axis, std::size_t i0, std::size
     ++n;
   }
   m.final_force = sum_f / static_cast<double>(n);
+  m.band = std::max(kBandFraction * std::abs(m.step), kBandFloor);
+  // A step is measured over a final window long enough, with the tool on the surface throughout.
+  if (s.t[i1] - s.t[j0] < kMinFinalWindow - 1e-9) {
+    m.why = "reference moving";
+  } else {
+    for (std::size_t j = j0; j <= i1 && m.why.empty(); ++j)
+      if (!s.contact[j]) m.why = "off the surface";
+  }
+  if (!m.why.empty()) return m;
   m.steady_error = sum_e / static_cast<double>(n);
   double sq = 0;
   for (std::size_t j = j0; j <= i1; ++j) sq += (f[j] - m.final_force) * (f[j] - m.final_force);
   m.ringing_rms = std::sqrt(sq / static_cast<double>(n));
   // Settling into the band around the final force.
-  m.band = std::max(kBandFraction * std::abs(m.step), kBandFloor);
   // Settled: inside the band from some row on, and through the whole final window.
   std::size_t in = i1 + 1;
   while (in > k && std::abs(f[in - 1] - m.final_force) <= m.band) --in;
@@ -160,6 +168,8 @@ RunMetrics computeMetrics(const RunSignals& s) {
 Outcome classify(const RunMetrics& m) {
   if (m.safety_stop) return Outcome::kSafetyStop;
   if (m.contact_losses > 0 || !m.contact_at_end || m.axes.empty()) return Outcome::kContactLost;
+  for (const auto& a : m.axes)
+    if (a.why == "off the surface") return Outcome::kContactLost;
   for (const auto& a : m.axes)
     if (!a.settle_time) return Outcome::kOscillating;
   return Outcome::kSettled;
@@ -220,6 +230,7 @@ std::string compareJson(const std::vector<std::pair<std::string, RunMetrics>>& r
         else
           j[std::string(k)] = v ? nlohmann::ordered_json(*v) : nullptr;
       }
+      j["why"] = a.why.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(a.why);
       r[control::kTaskAxisNames[static_cast<std::size_t>(a.axis)]] = j;
     }
     out[name] = r;

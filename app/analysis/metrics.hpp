@@ -15,6 +15,11 @@
 // - peak_force (N): the largest TrueForc on the axis over the whole run (pressing is positive).
 // - overshoot (%): how far TrueForc goes past `final` in the step's direction after t_step, as a
 //   percentage of |step| (0 when it never goes past; none when |step| < kMinStep N).
+// - a step is measured only when its final window is at least kMinFinalWindow s long (the final
+//   reference held for at least twice that) and the tool touched the surface in every row of it;
+//   otherwise overshoot, settle_time, steady_error and ringing_rms have no value (none, null) and
+//   `why` says which: "reference moving" or "off the surface" (a run that slid off the table's
+//   edge would otherwise show a constant 0 N in free air as a perfectly settled step).
 // - settle band: final +- max(kBandFraction |step|, kBandFloor N).
 // - settle_time (s): from t_step to the first row after which TrueForc stays inside the band to
 //   the span's end; none when that row lies inside the final window (the force still leaves the
@@ -39,10 +44,11 @@
 
 namespace forcelab::app::analysis {
 
-inline constexpr double kBandFraction = 0.05;  // settle band: 5 % of the step...
-inline constexpr double kBandFloor = 0.25;     // ... but at least 0.25 N
-inline constexpr double kFinalWindow = 0.5;    // s
-inline constexpr double kMinStep = 0.5;        // N: smaller steps have no overshoot
+inline constexpr double kBandFraction = 0.05;   // settle band: 5 % of the step...
+inline constexpr double kBandFloor = 0.25;      // ... but at least 0.25 N
+inline constexpr double kFinalWindow = 0.5;     // s
+inline constexpr double kMinStep = 0.5;         // N: smaller steps have no overshoot
+inline constexpr double kMinFinalWindow = 0.1;  // s: a shorter final window measures no step
 /// RefForc within 1 % of r_end plus 0.01 N counts as the final reference.
 inline constexpr double kRefRelTolerance = 0.01, kRefAbsTolerance = 0.01;
 
@@ -75,10 +81,14 @@ RunSignals signalsOf(const RunLog& log, std::size_t max_rows = SIZE_MAX, bool al
 struct AxisMetrics {
   int axis = 2;  // task axis index (x y z rx ry rz)
   double peak_force = 0;
-  std::optional<double> overshoot;    // %
-  std::optional<double> settle_time;  // s
-  double steady_error = 0;            // N
-  double ringing_rms = 0;             // N
+  std::optional<double> overshoot;     // %
+  std::optional<double> settle_time;   // s
+  std::optional<double> steady_error;  // N
+  std::optional<double> ringing_rms;   // N
+  /// Why the step has no measure (the four above are none), or empty: "reference moving" (its
+  /// final window is shorter than kMinFinalWindow) or "off the surface" (no contact in a row of
+  /// it).
+  std::string why;
   int contact_losses = 0;
   std::optional<double> first_contact;  // s
   // How they were measured (for plots and reports).
@@ -105,7 +115,9 @@ RunMetrics computeMetrics(const RunSignals& s);
 /// - safety_stop: the run has a safety_stop.
 /// - contact_lost: contact_losses > 0, or no contact at the end, or no axis was ever force
 ///   controlled (the tool never held a force contact).
-/// - oscillating: some force axis has no settle_time (outside its settle band at the end).
+/// - contact_lost also when a force axis's step is "off the surface";
+/// - oscillating: some force axis has no settle_time (outside its settle band at the end, or its
+///   reference still moving: no settled step).
 /// - settled: everything else.
 /// - invalid: the scenario rules reject the point (no run; set by the sweep, never by classify).
 enum class Outcome : std::uint8_t { kSettled, kOscillating, kContactLost, kSafetyStop, kInvalid };
@@ -127,7 +139,8 @@ int axisIndex(std::string_view name);
 
 /// compare.json's text: one object per run keyed by its name, each with `safety_stop`,
 /// `controllers`, `duration` and one object per force-controlled axis (named x .. rz) holding
-/// kAxisMetricNames (null where a metric has no value).
+/// kAxisMetricNames (null where a metric has no value) and `why` (null, or why the step has no
+/// measure).
 std::string compareJson(const std::vector<std::pair<std::string, RunMetrics>>& runs);
 
 }  // namespace forcelab::app::analysis

@@ -34,7 +34,7 @@ ui::ReferenceRun referenceOf(analysis::RunSignals&& s, std::string name) {
 
 namespace {
 
-std::string opt(const std::optional<double>& v, const char* f, const char* none) {
+std::string opt(const std::optional<double>& v, const char* f, const std::string& none) {
   return v ? fmt(f, *v) : std::string(none);
 }
 
@@ -66,10 +66,15 @@ std::vector<ui::MetricRow> metricRows(const analysis::RunMetrics& live,
     };
     using A = analysis::AxisMetrics;
     per("peak force", [&](const A& x) { return fmt(fu, x.peak_force); });
-    per("overshoot", [](const A& x) { return opt(x.overshoot, "%.1f %%", "none"); });
-    per("settle time", [](const A& x) { return opt(x.settle_time, "%.3f s", "not settled"); });
-    per("steady error", [&](const A& x) { return fmt(fu, x.steady_error); });
-    per("ringing rms", [&](const A& x) { return fmt(fu, x.ringing_rms); });
+    // A step without a measure says why instead of a number (analysis/metrics.hpp).
+    auto none = [](const A& x, const char* otherwise) {
+      return x.why.empty() ? std::string(otherwise) : "none (" + x.why + ")";
+    };
+    per("overshoot", [&](const A& x) { return opt(x.overshoot, "%.1f %%", none(x, "none")); });
+    per("settle time",
+        [&](const A& x) { return opt(x.settle_time, "%.3f s", none(x, "not settled")); });
+    per("steady error", [&](const A& x) { return opt(x.steady_error, fu, none(x, "none")); });
+    per("ringing rms", [&](const A& x) { return opt(x.ringing_rms, fu, none(x, "none")); });
   }
   return rows;
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
 
@@ -59,7 +60,7 @@ std::string writeLog(const ft::TempDir& dir, const std::string& name, double sec
     text += r.contact ? ",1,integral" : ",0,integral";  // contact, controller
     six(0, 0);                                          // Tau
     six(0, 0);                                          // RefP
-    text += "," + r.safety + ",\n";  // (no event)
+    text += "," + r.safety + ",\n";                     // (no event)
   }
   const std::string path = dir.file(name);
   ft::writeText(path, text);
@@ -107,8 +108,8 @@ TEST(Metrics, SecondOrderStepOvershoot) {
   EXPECT_NEAR(z.peak_force, 10 * (1 + expected / 100), 1e-4);
   EXPECT_NEAR(z.t_step, kT0, 1e-12);
   EXPECT_NEAR(z.step, 10, 1e-9);
-  EXPECT_NEAR(z.steady_error, 0, 1e-6);
-  EXPECT_NEAR(z.ringing_rms, 0, 1e-6);
+  EXPECT_NEAR(z.steady_error.value_or(99), 0, 1e-6);
+  EXPECT_NEAR(z.ringing_rms.value_or(99), 0, 1e-6);
   // Settle time into +-0.5 N (5 % of the 10 N step): the last time |f - 10| = 0.5, found by
   // bisection on the closed form between the envelope's bounds.
   const double wd = wn * std::sqrt(1 - zeta * zeta);
@@ -137,7 +138,7 @@ TEST(Metrics, FirstOrderSettleTimeAndSteadyError) {
     return r;
   });
   const an::AxisMetrics z = metricsOf(path).axes.at(0);
-  EXPECT_NEAR(z.steady_error, -1, 1e-5);
+  EXPECT_NEAR(z.steady_error.value_or(99), -1, 1e-5);
   EXPECT_NEAR(z.final_force, 9, 1e-5);
   ASSERT_TRUE(z.overshoot);
   EXPECT_NEAR(*z.overshoot, 0, 1e-4);  // the final window's mean is 9 - 3e-6 N
@@ -184,7 +185,7 @@ TEST(Metrics, SustainedRingingIsOscillating) {
   const an::AxisMetrics z = m.axes.at(0);
   // The window's 1501 samples include both ends of the two periods: the sum of sin^2 is off by
   // at most one sample in 1500 (0.07 %).
-  EXPECT_NEAR(z.ringing_rms, 1 / std::sqrt(2.0), 1e-3);
+  EXPECT_NEAR(z.ringing_rms.value_or(99), 1 / std::sqrt(2.0), 1e-3);
   EXPECT_NEAR(z.final_force, 10, 1e-3);
   EXPECT_FALSE(z.settle_time);
   EXPECT_EQ(an::classify(m), an::Outcome::kOscillating);
@@ -303,6 +304,79 @@ TEST(Metrics, RingAndCsvOfARealRunGiveTheSameNumbers) {
   EXPECT_LT(ring.axes[0].peak_force, 45);
   EXPECT_EQ(ring.controllers, std::vector<std::string>{"integral"});
   EXPECT_EQ(sim->stats().contact_losses, ring.contact_losses);
+}
+
+// A step needs a final window to be measured (issue 18). (a) The reference still ramping at the
+// span's end: no window of at least kMinFinalWindow, so no overshoot, settle time, steady error or
+// ringing, "reference moving", and the run is not "settled". (b) The force axis stays in force
+// control after the tool has left the surface (unidirectional switching): a constant 0 N in free
+// air would read as a perfectly settled step (settle time 0, ringing 0); it is "off the surface"
+// and the run is contact_lost. The peak force stays, measured.
+TEST(Metrics, AStepWithoutASettledWindowHasNoMeasure) {
+  ft::TempDir dir("forcelab-metrics");
+  const auto moving = metricsOf(writeLog(dir, "moving.csv", 2.0, [](double t) {
+    Row r;
+    r.force_z = r.contact = t >= kT0;
+    r.ref = r.force_z ? 5 + 2 * (t - kT0) : 0;  // ramps to the end
+    r.force = r.ref;
+    return r;
+  }));
+  const an::AxisMetrics& m = moving.axes.at(0);
+  EXPECT_EQ(m.why, "reference moving");
+  EXPECT_FALSE(m.overshoot || m.settle_time || m.steady_error || m.ringing_rms);
+  EXPECT_NEAR(m.peak_force, 8, 1e-3);
+  EXPECT_EQ(an::classify(moving), an::Outcome::kOscillating);
+  const auto off = metricsOf(writeLog(dir, "off.csv", 3.0, [](double t) {
+    Row r;
+    r.force_z = t >= kT0;
+    r.contact = t >= kT0 && t < 2.0;  // slid off the edge at 2 s
+    r.ref = r.force_z ? 5.26 : 0;
+    r.force = r.contact ? 5.26 + (t < kT0 + 0.1 ? 10 * (t - kT0) : 0) : 0;
+    return r;
+  }));
+  const an::AxisMetrics& o = off.axes.at(0);
+  EXPECT_EQ(o.why, "off the surface");
+  EXPECT_FALSE(o.overshoot || o.settle_time || o.steady_error || o.ringing_rms);
+  EXPECT_EQ(an::classify(off), an::Outcome::kContactLost);
+  // compare.json says so: null for the four, and why.
+  const auto j = nlohmann::json::parse(an::compareJson({{"off", off}}));
+  for (const char* k : {"overshoot", "settle_time", "steady_error", "ringing_rms"})
+    EXPECT_TRUE(j["off"]["z"][k].is_null()) << k;
+  EXPECT_EQ(j["off"]["z"]["why"], "off the surface");
+  // The ramp's last row lies within one 300 Hz row (10 N/s x 1/300 s = 0.033 N) of its 6.26 N end.
+  EXPECT_NEAR(j["off"]["z"]["peak_force"].get<double>(), 6.26, 10.0 / 300 + 1e-3);
+}
+
+// Issue 18's run, headless through the real program: a 5.26 N press (integral, unidirectional
+// switching), then the tool slides along y at 0.2 m/s until it leaves the table's edge; z stays in
+// force control in free air. forcelab compare gives the peak and no settled step, with why;
+// before, settle_time 0.000, ringing 0 and steady_error -5.26 N read as a perfect press.
+TEST(Metrics, SlidingOffTheTableIsNoSettledStep) {
+  ft::TempDir dir("forcelab-metrics");
+  ft::writeText(dir.file("s.yaml"),
+                ft::scenarioText("duration: 4.5\ncontroller: {type: integral}\n"
+                                 "hybrid: {switching: unidirectional}\ninput:\n"
+                                 "  - {t: 0, axes: [0, 0, 0.263, 0, 0, 0]}\n"
+                                 "  - {t: 1.5, axes: [0, 1, 0.263, 0, 0, 0]}\n"));
+  const auto run = ft::runForcelab("--headless --quiet --scenario '" + dir.file("s.yaml") +
+                                   "' --out '" + dir.file("run") + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto log = ft::readLog(dir.file("run/log.csv"));
+  ASSERT_GT(log.rows, 0u);
+  EXPECT_EQ(log["contact"].back(), 0.0);     // off the table at the end
+  EXPECT_EQ(log["SHybrid[2]"].back(), 1.0);  // still force controlled
+  const auto cmp =
+      ft::runForcelab("compare '" + dir.file("run") + "' --out '" + dir.file("c") + "'");
+  ASSERT_EQ(cmp.status, 0) << cmp.err;
+  const auto j = nlohmann::json::parse(ft::readText(dir.file("c/compare.json")));
+  const auto& z = j.begin().value()["z"];
+  std::printf("[metrics] slid off the table: peak %.2f N against 5.26 N, why \"%s\"\n",
+              z["peak_force"].get<double>(),
+              z["why"].is_string() ? z["why"].get<std::string>().c_str() : "-");
+  EXPECT_GT(z["peak_force"].get<double>(), 5.26);
+  for (const char* k : {"overshoot", "settle_time", "steady_error", "ringing_rms"})
+    EXPECT_TRUE(z[k].is_null()) << k << ": " << z[k];
+  EXPECT_EQ(z["why"], "off the surface");
 }
 
 }  // namespace
