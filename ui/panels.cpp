@@ -441,6 +441,7 @@ void inputPanel(UiModel& m, UiRequests& req) {
   ImGui::SameLine();
   ImGui::TextColored(kDim, "source: %s", in.source.c_str());
   if (!in.name.empty()) ImGui::TextUnformatted(in.name.c_str());
+  if (m.run.safety_stop) ImGui::TextColored(kBad, "safety stop: deflections ignored until cleared");
   if (in.connected) {
     if (in.rumble_available) {
       bool on = in.rumble_enabled;

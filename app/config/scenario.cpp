@@ -487,11 +487,16 @@ struct Parser {
   }
 
   void safety(const Val& m) {
+    int unload_line = m.line();
     forEach(m,
-            {"max_force", "max_speed", "max_turn", "joint_speed", "torque_rate", "overrun_limit"},
+            {"max_force", "max_speed", "max_turn", "joint_speed", "torque_rate", "overrun_limit",
+             "unload_force"},
             [&](const std::string& k, const Val& v) {
               if (k == "max_force") {
                 s.safety.max_force = number(v, keys::range("safety.max_force"));
+              } else if (k == "unload_force") {
+                s.safety.unload_force = number(v, keys::range("safety.unload_force"));
+                unload_line = v.line();
               } else if (k == "max_speed") {
                 s.safety.max_speed = number(v, keys::range("safety.max_speed"));
               } else if (k == "max_turn") {
@@ -506,6 +511,14 @@ struct Parser {
                     static_cast<int>(integer(v, keys::range("safety.overrun_limit")));
               }
             });
+    if (!(s.safety.unload_force < s.safety.max_force)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "found unload_force %g N not below max_force %g N; allowed unload_force < "
+                    "max_force (a stop unloads below the limit)",
+                    s.safety.unload_force, s.safety.max_force);
+      throw Fail{m.key + ".unload_force", unload_line, buf};
+    }
   }
 
   void input(const Val& list) {

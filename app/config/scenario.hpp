@@ -111,6 +111,7 @@ struct SafetyConfig {
   control::VecJ joint_speed;   // rad/s per joint (0: none); empty: the URDF's velocity limits
   double torque_rate = 20000;  // N m/s, per-joint torque rate limit
   int overrun_limit = 10;      // consecutive real-time overruns that stop the run
+  double unload_force = 2;     // N, the contact force a force or speed stop unloads to
 };
 
 /// The in-memory log of an open-ended desktop session: a ring of this size keeps the newest rows

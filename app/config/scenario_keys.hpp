@@ -143,6 +143,10 @@ inline constexpr std::array kScenarioKeys = {
     num("safety.torque_rate", "N m/s, per-joint torque rate limit", positive(1e9, "N m/s")),
     whole("safety.overrun_limit", "consecutive real-time overruns that stop the run",
           closed(1, 1e6)),
+    num("safety.unload_force",
+        "N, the contact force a measured-force or speed stop unloads to before it holds "
+        "(default 2)",
+        closed(0, 1e5, "N"), "below safety.max_force"),
     num("log.memory_mb", "MiB, the desktop session's log ring (it keeps the newest rows)",
         closed(1, 65536, "MiB")),
     num("input[i].t", "s, the entry holds until the next one", closed(0, 3600, "s"), "sorted by t"),

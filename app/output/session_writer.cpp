@@ -116,7 +116,8 @@ std::string sessionScenarioText(const Simulation& sim, const std::string& note) 
        ", max_speed: " + num(sc.safety.max_speed) + ", max_turn: " + num(sc.safety.max_turn);
   if (sc.safety.joint_speed.size() == nj) s += ", joint_speed: " + list(sc.safety.joint_speed, nj);
   s += ", torque_rate: " + num(sc.safety.torque_rate) +
-       ", overrun_limit: " + std::to_string(sc.safety.overrun_limit) + "}\n";
+       ", overrun_limit: " + std::to_string(sc.safety.overrun_limit) +
+       ", unload_force: " + num(sc.safety.unload_force) + "}\n";
   s += "log: {memory_mb: " + num(sc.log.memory_mb) + "}\n";
   s += "input:\n";
   if (rec->inputs.empty()) s += "  []\n";

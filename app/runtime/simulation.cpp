@@ -237,6 +237,7 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   cfg.safety.max_turn = sc.safety.max_turn;
   cfg.safety.joint_speed = sc.safety.joint_speed;  // empty: the URDF's velocity limits
   cfg.safety.sensor_rate = sc.rates.sensor;
+  cfg.safety.hold.unload_force = sc.safety.unload_force;
   cfg.world_to_task = sim->world_to_task_;
   cfg.axes = reachableAxes(sim->model_, sc.arm.q0, sim->world_to_task_.linear().transpose(),
                            sc.hybrid.force_axes);

@@ -39,6 +39,8 @@ std::string ControlStack::configure(const ArmModel* model, const StackConfig& cf
   hybrid_.configure(cfg.force_axes, cfg.to_force, cfg.from_force, cfg.bidirectional,
                     cfg.release_ticks);
   safety_.configure(model, cfg.safety, dt_);
+  hold_.configure(*model, dt_, cfg.safety.hold);
+  holding_ = false;
   port_.configure(cfg.drop);
   data_ = makeData(*model);
   state_ = CycleState{};
@@ -140,8 +142,9 @@ void ControlStack::start(double t, const VecJ& q, const StrainGaugeSet* gauges) 
   state_.tau_last = data_.g;
   result_.tau = data_.g;
   safety_.reset(data_.g);
+  holding_ = false;
   massMatrix(*model_, data_);
-  safety_.setHoldInertia(effectiveJointInertia(data_));
+  hold_.setInertia(effectiveJointInertia(data_));
   next_interp_t_ = t;
   if (strategy_) strategy_->reset(state_, data_);
 }
@@ -172,9 +175,20 @@ void ControlStack::setParams(const ParamValues& p) noexcept {
 void ControlStack::clearStop() noexcept {
   if (!safety_.stopped()) return;
   safety_.clear();
-  state_.pose_c = state_.pose;
-  state_.x_c = state_.sig.mez_p;
-  state_.q_c = state_.q;
+  holding_ = false;
+  // From the held state: the present pose, and the reference offset at which the law, at rest,
+  // carries the load the hold's torque carries (zero for a law whose integrator takes it on in
+  // reset()).
+  Vec6 dx = Vec6::Zero();
+  VecJ dq = VecJ::Zero(model_->nj);
+  if (strategy_) strategy_->restOffset(state_, data_, state_.tau_last - data_.g, dx, dq);
+  if (!dx.allFinite()) dx.setZero();
+  if (!dq.allFinite()) dq.setZero();
+  state_.pose_c.translation() = state_.pose.translation() + dx.head<3>();
+  state_.pose_c.linear() = expRotation(dx.tail<3>()) * state_.pose.linear();
+  state_.x_c = poseVector(state_.pose_c, R0_);
+  state_.xd_c.setZero();
+  state_.q_c = state_.q + dq;
   state_.qd_c.setZero();
   if (strategy_) strategy_->reset(state_, data_);
 }
@@ -214,11 +228,40 @@ const CycleResult& ControlStack::cycle(double t, const ResolverSample& joints) n
   const bool finite = joints.q.size() == state_.q.size() && joints.q.allFinite();
   sense(t, finite ? joints.q : state_.q);
   const auto t_i = Clock::now();
+  // A stop freezes the 150 Hz process (its clock runs on), the commands and the strategy.
+  const bool stopped = safety_.stopped();
   if (t + 1e-9 >= next_interp_t_) {
-    interpolatorProcess();
+    if (!stopped) interpolatorProcess();
     next_interp_t_ += interp_period_;
   }
   state_.contact_event = result_.to_force_mask != 0;
+  if (!stopped) integrateCommands();
+  const auto t_l = Clock::now();
+  setRoutine(routine_us_, Routine::kInterpolator, t_i, t_l);
+
+  VecJ& tau = result_.tau;
+  tau = state_.tau_last;
+  if (stopped) {
+    // The hold, in place of the strategy (its time shows as the law's).
+    if (!holding_) hold_.enter(safety_.reason(), state_, data_, safety_.sensorFresh());
+    holding_ = true;
+    hold_.update(state_, data_, safety_.sensorFresh(), tau);
+  } else if (strategy_) {
+    strategy_->update(state_, data_, tau);
+  }
+  const auto t_s = Clock::now();
+  setRoutine(routine_us_, Routine::kLaw, t_l, t_s);
+  const SafetyInput si{state_.q,       state_.qd,        state_.sig.mez_forc, state_.sig.mez_xvel,
+                       data_.singular, port_.accepted(), joints.seq,          finite};
+  result_.safety = safety_.apply(si, tau);
+  const auto t_e = Clock::now();
+  setRoutine(routine_us_, Routine::kSafety, t_s, t_e);
+  setRoutine(routine_us_, Routine::kCycle, t_cycle, t_e);
+  state_.tau_last = tau;
+  return result_;
+}
+
+void ControlStack::integrateCommands() noexcept {
   const HybridMask mode = state_.sig.shybrid;
 
   // Integrate the commanded pose on free axes; force axes follow the measured pose so a return to
@@ -253,22 +296,6 @@ const CycleResult& ControlStack::cycle(double t, const ResolverSample& joints) n
     state_.q_c = state_.q;
     state_.qd_c = state_.qd;
   }
-  const auto t_l = Clock::now();
-  setRoutine(routine_us_, Routine::kInterpolator, t_i, t_l);
-
-  VecJ& tau = result_.tau;
-  tau = state_.tau_last;
-  if (strategy_) strategy_->update(state_, data_, tau);
-  const auto t_s = Clock::now();
-  setRoutine(routine_us_, Routine::kLaw, t_l, t_s);
-  const SafetyInput si{state_.q,       state_.qd,        state_.sig.mez_forc, state_.sig.mez_xvel,
-                       data_.singular, port_.accepted(), joints.seq,          finite};
-  result_.safety = safety_.apply(si, data_.g, tau);
-  const auto t_e = Clock::now();
-  setRoutine(routine_us_, Routine::kSafety, t_s, t_e);
-  setRoutine(routine_us_, Routine::kCycle, t_cycle, t_e);
-  state_.tau_last = tau;
-  return result_;
 }
 
 }  // namespace forcelab::control

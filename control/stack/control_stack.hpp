@@ -17,6 +17,7 @@
 #include "control/stack/hybrid_switch.hpp"
 #include "control/stack/interpolator.hpp"
 #include "control/stack/safety_filter.hpp"
+#include "control/stack/stop_hold.hpp"
 #include "control/strategies/strategy.hpp"
 
 namespace forcelab::control {
@@ -92,9 +93,12 @@ class ControlStack {
   void zeroSensor() noexcept;
   /// A joystick reader sample (deflections after the dead zone), at the reader rate.
   void pushDeflection(const Vec6& d) noexcept { interp_.push(d); }
-  void tripSafety(SafetyReason r) noexcept { safety_.trip(r, state_.q); }
-  /// Clears a safety stop: the commands take the present pose and the strategy restarts from the
-  /// hold's torque (bumpless), as after a switch.
+  /// Stops the arm (operator, watchdog): the hold takes over at the next cycle.
+  void tripSafety(SafetyReason r) noexcept { safety_.trip(r); }
+  /// Clears a safety stop: the running strategy takes over from the held state. The commands
+  /// start at the present pose, offset where the law needs it to carry the hold's load
+  /// (Strategy::restOffset), the strategy restarts from the hold's torque (bumpless, as after a
+  /// switch), and the interpolator goes on from the command it froze at to the present stick.
   void clearStop() noexcept;
 
   ForceSensorPort& sensor() { return port_; }
@@ -102,7 +106,9 @@ class ControlStack {
 
   /// One control cycle on a resolver sample. A sample that is not finite never reaches the
   /// kinematics (the cycle keeps the last finite angles) and stops the arm (resolver watchdog), as
-  /// does a sample whose sequence number stops advancing.
+  /// does a sample whose sequence number stops advancing. During a stop only the sensing and the
+  /// hold run: the interpolator, the hybrid switch, the commands (RefForc, RefP, the joint
+  /// commands) and the strategy are frozen, so a stick held during the stop moves nothing.
   const CycleResult& cycle(double t, const ResolverSample& joints) noexcept;
 
   const CycleState& state() const { return state_; }
@@ -114,6 +120,8 @@ class ControlStack {
   const HybridSwitch& hybrid() const { return hybrid_; }
   const Interpolator& interpolator() const { return interp_; }
   const SafetyFilter& safety() const { return safety_; }
+  /// The hold that runs in place of the strategy while the arm is stopped.
+  const StopHold& hold() const { return hold_; }
   const StackConfig& config() const { return cfg_; }
   const ArmData& data() const { return data_; }
   const GaugeVec& bias() const { return bias_; }
@@ -123,6 +131,8 @@ class ControlStack {
  private:
   void sense(double t, const VecJ& q) noexcept;
   void interpolatorProcess() noexcept;
+  /// Integrates the commanded pose and joint commands one cycle (not during a stop).
+  void integrateCommands() noexcept;
   void followFilterPole() noexcept;
 
   const ArmModel* model_ = nullptr;
@@ -136,6 +146,8 @@ class ControlStack {
   HybridSwitch hybrid_;
   Interpolator interp_;
   SafetyFilter safety_;
+  StopHold hold_;
+  bool holding_ = false;  // the hold has been entered for the present stop
   ForceSensorPort port_;
   GaugeVec bias_ = GaugeVec::Zero();
   std::unique_ptr<Strategy> strategy_;

@@ -33,12 +33,6 @@ std::string_view safetyReasonName(SafetyReason r) {
   return "unknown";
 }
 
-void SafetyFilter::trip(SafetyReason r, const VecJ& q) noexcept {
-  if (reason_ != SafetyReason::kNone) return;
-  reason_ = r;
-  q_hold_ = q;
-}
-
 SafetyReason SafetyFilter::check(const SafetyInput& in, const VecJ& tau) noexcept {
   if (!tau.allFinite()) return SafetyReason::kNonFinite;
   if (!in.resolver_finite || resolver_stale_ > lim_.resolver_timeout_cycles)
@@ -56,7 +50,7 @@ SafetyReason SafetyFilter::check(const SafetyInput& in, const VecJ& tau) noexcep
   return SafetyReason::kNone;
 }
 
-SafetyReason SafetyFilter::apply(const SafetyInput& in, const VecJ& g, VecJ& tau) noexcept {
+SafetyReason SafetyFilter::apply(const SafetyInput& in, VecJ& tau) noexcept {
   // Watchdogs: the counters must advance.
   if (!primed_) {
     primed_ = true;
@@ -79,18 +73,12 @@ SafetyReason SafetyFilter::apply(const SafetyInput& in, const VecJ& g, VecJ& tau
     }
   }
   if (reason_ == SafetyReason::kNone) {
-    const SafetyReason r = check(in, tau);
-    if (r != SafetyReason::kNone) trip(r, in.q);
-  }
-  if (reason_ != SafetyReason::kNone) {
-    // Hold: gravity compensation and a stiff joint PD on the pose at the stop.
-    const int n = static_cast<int>(in.q.size());
-    tau.resize(n);
-    for (int j = 0; j < n; ++j) {
-      const double qd = std::isfinite(in.qd[j]) ? in.qd[j] : 0.0;
-      tau[j] = g[j] + hold_kp_[j] * (q_hold_[j] - in.q[j]) - hold_kd_[j] * qd;
-    }
-    if (!tau.allFinite()) tau.setZero();
+    reason_ = check(in, tau);
+    // The stop's own cycle sends what was sent last (the load the arm had): never this cycle's
+    // command, which may be what tripped it. The hold starts from it next cycle.
+    if (reason_ != SafetyReason::kNone) tau = last_;
+  } else if (!tau.allFinite()) {
+    tau = last_;
   }
   // Torque rate limit, then torque limits (to320s).
   const double max_step = lim_.torque_rate * dt_;

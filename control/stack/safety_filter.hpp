@@ -1,7 +1,9 @@
 // The safety filter after every strategy (libfranka's rule): what reaches the motors is finite,
 // within the torque limits (the paper's to320s check) and the torque rate limit. A stop holds the
-// arm where it is (gravity compensation plus a joint-space PD on the pose at the stop) until the
-// operator clears it. A trip is a value the cycle returns, never an exception.
+// arm until the operator clears it: in the stop's own cycle the filter sends the torque it sent
+// last (the cycle's command is never used), and from the next cycle the control stack runs the
+// hold (stop_hold.hpp: a law chosen by the stop's reason) in place of the strategy, whose torque
+// passes through the same limits. A trip is a value the cycle returns, never an exception.
 //
 // What stops the arm, checked every cycle in this order (the first that holds names the stop):
 //   a non-finite torque command;
@@ -26,6 +28,7 @@
 
 #include "control/model/arm_model.hpp"
 #include "control/model/types.hpp"
+#include "control/stack/stop_hold.hpp"  // HoldConfig
 #include "control/strategies/params.hpp"
 
 namespace forcelab::control {
@@ -60,12 +63,13 @@ struct SafetyLimits {
   double sensor_rate = 416;           // Hz, the force sensor's nominal rate
   double sensor_timeout_periods = 5;  // sensor periods without an accepted set before a stop
   int resolver_timeout_cycles = 2;    // control cycles without a new resolver sample
-  /// The hold at a stop is a joint PD sized on each joint's effective inertia I_j = 1/(D^-1)_jj
-  /// where the run starts (control::effectiveJointInertia): kp = w^2 I_j, kd = 2 w I_j,
-  /// critically damped at w = hold_omega, so it is as stiff on a heavy shoulder as on a light
-  /// wrist and kd T / I_j = 2 w T (0.13 at 300 Hz) stays far inside the sampled stability limit
-  /// on any arm.
-  double hold_omega = 20;  // rad/s
+  /// The hold at a stop (stop_hold.hpp, run by the control stack): its joint PD is sized on each
+  /// joint's effective inertia I_j = 1/(D^-1)_jj where the run starts
+  /// (control::effectiveJointInertia): kp = w^2 I_j, kd = 2 w I_j, critically damped at
+  /// w = hold.omega, so it is as stiff on a heavy shoulder as on a light wrist and kd T / I_j =
+  /// 2 w T (0.13 at 300 Hz) stays far inside the sampled stability limit on any arm.
+  /// hold.unload_force is what a force or speed stop unloads to.
+  HoldConfig hold;
 };
 
 struct SafetyInput {
@@ -89,17 +93,8 @@ class SafetyFilter {
     if (lim_.joint_speed.size() != n)
       lim_.joint_speed = model != nullptr ? model->velocity_limit : VecJ::Zero(n);
     last_.setZero(n);
-    q_hold_.setZero(n);
     primed_ = false;
-    setHoldInertia(VecJ::Ones(n));
   }
-  /// Sizes the hold on the joints' inertias (I_j at the start pose; ControlStack::start).
-  void setHoldInertia(const VecJ& joint_inertia) noexcept {
-    hold_kp_ = joint_inertia * (lim_.hold_omega * lim_.hold_omega);
-    hold_kd_ = joint_inertia * (2 * lim_.hold_omega);
-  }
-  const VecJ& holdKp() const { return hold_kp_; }  // N m/rad
-  const VecJ& holdKd() const { return hold_kd_; }  // N m s/rad
   /// Starts a run: the torque-rate limit continues from `tau_now`; the watchdogs start afresh
   /// (their first cycle takes the present counters).
   void reset(const VecJ& tau_now) {
@@ -107,11 +102,14 @@ class SafetyFilter {
     reason_ = SafetyReason::kNone;
     primed_ = false;
   }
-  /// Filters `tau` in place. `g` is gravity at the present pose (the hold compensates it).
+  /// Filters `tau` in place: a stop found now sends the torque sent last instead; the hold's
+  /// torque (while stopped) and the strategy's pass through the rate and torque limits.
   /// Returns the stop reason (kNone while running normally).
-  SafetyReason apply(const SafetyInput& in, const VecJ& g, VecJ& tau) noexcept;
-  /// Forces a stop (watchdog, operator).
-  void trip(SafetyReason r, const VecJ& q) noexcept;
+  SafetyReason apply(const SafetyInput& in, VecJ& tau) noexcept;
+  /// Forces a stop (watchdog, operator); the control stack's hold takes over at the next cycle.
+  void trip(SafetyReason r) noexcept {
+    if (reason_ == SafetyReason::kNone) reason_ = r;
+  }
   /// Ends a stop (the operator's "clear stop"); the torque-rate limit continues from the hold's
   /// torque, so the hand-over is bumpless. The watchdogs keep counting: a sensor that is still
   /// silent stops the arm again one timeout later.
@@ -121,13 +119,17 @@ class SafetyFilter {
   const SafetyLimits& limits() const { return lim_; }
   /// s since the newest accepted strain-gauge set (controller clock).
   double sensorAge() const { return sensor_age_; }
+  /// The newest accepted strain-gauge set is within the sensor watchdog's timeout.
+  bool sensorFresh() const {
+    return sensor_age_ <= lim_.sensor_timeout_periods / lim_.sensor_rate + 1e-9;
+  }
 
  private:
   SafetyReason check(const SafetyInput& in, const VecJ& tau) noexcept;
   const ArmModel* model_ = nullptr;
   SafetyLimits lim_;
   double dt_ = 1.0 / 300;
-  VecJ last_, q_hold_, hold_kp_, hold_kd_;
+  VecJ last_;
   SafetyReason reason_ = SafetyReason::kNone;
   // Watchdogs.
   bool primed_ = false;

@@ -31,6 +31,12 @@ class CartesianPd final : public Tuned<CartesianPd, CartesianPdGains> {
   static constexpr double kPaperUs = 382;
 
   void reset(const CycleState& s, ArmData&) noexcept override { posture_.reset(s); }
+  /// At rest the law's force is Kp dx.
+  void restOffset(const CycleState&, ArmData& d, const VecJ& tau_load, Vec6& dx,
+                  VecJ& dq) const noexcept override {
+    dx = springOffset(taskWrenchFor(d, tau_load), g_.Kp, d.axes);
+    dq.setZero();
+  }
   void update(const CycleState& s, ArmData& d, VecJ& tau) noexcept override {
     const Vec6 f = freeAxisLaw(g_.Kp, g_.Kv, s, d, d.axes, tau_limit_);
     tau = jointTorquesFor(d, f) + d.g + tau_limit_;

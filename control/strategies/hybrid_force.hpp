@@ -122,6 +122,15 @@ class HybridForce final : public Tuned<HybridForce<Law>, typename Law::Gains, Hy
     if (hasNullSpace(*s.model)) addPostureTorque(d, postureTerm(s, posture_.q_n, g.Kn, g.Dn), tau);
   }
 
+  /// Free axes: eq. 25's spring Kp carries the load; force axes: the law's start() takes on the
+  /// force the previous torque held (reset).
+  void restOffset(const CycleState& s, ArmData& d, const VecJ& tau_load, Vec6& dx,
+                  VecJ& dq) const noexcept override {
+    const unsigned free = ~static_cast<unsigned>(s.sig.shybrid.bits) & d.axes & kAllAxes;
+    dx = springOffset(taskWrenchFor(d, tau_load), this->g_.Kp, free);
+    dq.setZero();
+  }
+
   void internals(InternalValues& out) const noexcept override {
     if constexpr (requires(const Law& l) { l.internals(out); }) law_.internals(out);
   }

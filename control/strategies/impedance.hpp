@@ -76,6 +76,12 @@ class ImpedanceFull final : public Tuned<ImpedanceFull, ImpedanceGains> {
   /// Stateless law (but for the posture target of a seven-joint arm): the first update is what
   /// eq. 20 demands.
   void reset(const CycleState& s, ArmData&) noexcept override { posture_.reset(s); }
+  /// At rest, with the environment answering the press (f_m = f), eq. 16's K dx = f.
+  void restOffset(const CycleState&, ArmData& d, const VecJ& tau_load, Vec6& dx,
+                  VecJ& dq) const noexcept override {
+    dx = springOffset(taskWrenchFor(d, tau_load), g_.K, d.axes);
+    dq.setZero();
+  }
   void update(const CycleState& s, ArmData& d, VecJ& tau) noexcept override;
   void internals(InternalValues& out) const noexcept override {
     out[0] = xdd_z_;

@@ -87,6 +87,12 @@ class ImpedanceSteadyState final : public Tuned<ImpedanceSteadyState, ImpedanceS
   /// Samples the model's Lambda at the present pose for the axes with Lambda = 0. Otherwise
   /// stateless: the first update is what eq. 22 demands.
   void reset(const CycleState& s, ArmData& d) noexcept override;
+  /// At rest, with the environment answering the press (f_m = f), K dx = f.
+  void restOffset(const CycleState&, ArmData& d, const VecJ& tau_load, Vec6& dx,
+                  VecJ& dq) const noexcept override {
+    dx = springOffset(taskWrenchFor(d, tau_load), g_.K, d.axes);
+    dq.setZero();
+  }
   void update(const CycleState& s, ArmData& d, VecJ& tau) noexcept override;
   void internals(InternalValues& out) const noexcept override { out[0] = f_z_; }
   /// The diagonal Lambda in use (task frame).

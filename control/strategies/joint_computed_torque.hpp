@@ -46,6 +46,13 @@ class JointComputedTorque final
   static constexpr std::array<std::string_view, 0> kInternals{};
 
   void reset(const CycleState&, ArmData&) noexcept override {}
+  /// At rest tau - g = D Ktheta dq: dq = Ktheta^-1 D^-1 tau_load.
+  void restOffset(const CycleState& s, ArmData& d, const VecJ& tau_load, Vec6& dx,
+                  VecJ& dq) const noexcept override {
+    massMatrix(*s.model, d);
+    dq = springOffset(VecJ(Eigen::LLT<MatJ>(d.M).solve(tau_load)), g_.Ktheta);
+    dx.setZero();
+  }
   void update(const CycleState& s, ArmData& d, VecJ& tau) noexcept override {
     const VecJ u =
         s.qdd_c + g_.Komega.cwiseProduct(s.qd_c - s.qd) + g_.Ktheta.cwiseProduct(s.q_c - s.q);

@@ -33,6 +33,16 @@ void JointPid::reset(const CycleState& s, ArmData& d) noexcept {
   clampIntegral(*s.model);
 }
 
+void JointPid::restOffset(const CycleState& s, ArmData& d, const VecJ& tau_load, Vec6& dx,
+                          VecJ& dq) const noexcept {
+  dx.setZero();
+  const int n = s.model->nj;
+  dq.setZero(n);
+  for (int i = 0; i < n; ++i)
+    if (!(g_.Ki[i] > 0) && g_.Ktheta[i] > 0)
+      dq[i] = (tau_load[i] + (1 - g_.gravcomp[i]) * d.g[i]) / g_.Ktheta[i];
+}
+
 void JointPid::update(const CycleState& s, ArmData& d, VecJ& tau) noexcept {
   const VecJ e = s.q_c - s.q;
   integ_ += e * s.dt;

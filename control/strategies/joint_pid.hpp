@@ -72,6 +72,10 @@ class JointPid final : public Tuned<JointPid, JointPidGains, JointSpaceStrategy>
 
   void configure(const ParamValues& p, const ArmModel& model) override;
   void reset(const CycleState& s, ArmData& d) noexcept override;
+  /// Where Ki > 0 the integral takes the load on in reset(); elsewhere the spring Ktheta carries
+  /// what gravcomp g does not: Ktheta dq = tau_load + (1 - gravcomp) g.
+  void restOffset(const CycleState& s, ArmData& d, const VecJ& tau_load, Vec6& dx,
+                  VecJ& dq) const noexcept override;
   void update(const CycleState& s, ArmData& d, VecJ& tau) noexcept override;
   void internals(InternalValues& out) const noexcept override {
     out[0] = int_tau_;

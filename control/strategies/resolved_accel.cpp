@@ -1,5 +1,6 @@
 #include "control/strategies/resolved_accel.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
@@ -20,6 +21,14 @@ Vec3 ResolvedAccel::repulsion(const Vec3& p, double* rho_out) const noexcept {
   const double n = a.norm();
   if (n > kMaxRepulsion) a *= kMaxRepulsion / n;
   return a;
+}
+
+void ResolvedAccel::restOffset(const CycleState& s, ArmData& d, const VecJ& tau_load, Vec6& dx,
+                               VecJ& dq) const noexcept {
+  massMatrix(*s.model, d);
+  const VecJ qdd = Eigen::LLT<MatJ>(d.M).solve(tau_load);
+  dx = springOffset(Vec6(d.Jt * qdd), g_.Kp, d.axes);
+  dq.setZero();
 }
 
 void ResolvedAccel::update(const CycleState& s, ArmData& d, VecJ& tau) noexcept {

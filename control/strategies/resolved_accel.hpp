@@ -95,6 +95,9 @@ class ResolvedAccel final : public Tuned<ResolvedAccel, ResolvedAccelGains> {
   static constexpr double kPaperUs = 1261;
 
   void reset(const CycleState& s, ArmData&) noexcept override { posture_.reset(s); }
+  /// At rest tau - g = D J^-1 Kp dx: dx = Kp^-1 Jt D^-1 tau_load.
+  void restOffset(const CycleState& s, ArmData& d, const VecJ& tau_load, Vec6& dx,
+                  VecJ& dq) const noexcept override;
   void update(const CycleState& s, ArmData& d, VecJ& tau) noexcept override;
   void internals(InternalValues& out) const noexcept override {
     out[0] = rho_;

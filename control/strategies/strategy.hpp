@@ -66,6 +66,18 @@ class Strategy {
   virtual void update(const CycleState& s, ArmData& d, VecJ& tau) noexcept = 0;
   /// The law's internal signals, named by StrategyInfo::internals.
   virtual void internals(InternalValues& /*out*/) const noexcept {}
+  /// Where the commands must start for the law, at rest, to carry `tau_load` (the joint torque
+  /// beyond gravity the arm is getting): the task reference offset dx = x_c - x (position, rotation
+  /// vector) and the joint one dq = q_c - q. The control stack places the commands there when a
+  /// safety stop is cleared, so the law takes over the hold's load (a press keeps pressing)
+  /// instead of dropping it. Zero (the default) for a law that carries the load by its own state
+  /// from reset() (an integrator started from tau_last) or on an axis it does not position.
+  /// Called outside update(), at most once per clear; real-time safe.
+  virtual void restOffset(const CycleState& /*s*/, ArmData& /*d*/, const VecJ& /*tau_load*/,
+                          Vec6& dx, VecJ& dq) const noexcept {
+    dx.setZero();
+    dq.setZero();
+  }
   /// The pole (rad/s) of the force filter the law uses, when the law has one as a gain (eq. 5's
   /// a): the stack's Filter_Forc then follows it, so the plots show what the law uses. 0: none.
   virtual double forceFilterPole() const noexcept { return 0; }
@@ -103,6 +115,16 @@ template <class V>
 void rescaleIntegral(V& integ, const V& old_k, const V& new_k) noexcept {
   for (int i = 0; i < static_cast<int>(integ.size()); ++i)
     integ[i] = new_k[i] != 0 ? integ[i] * old_k[i] / new_k[i] : 0.0;
+}
+
+/// The offset at which a spring `k` carries `f` on the axes in `mask` (f_i / k_i where k_i > 0,
+/// else 0): the rest offset (Strategy::restOffset) of a law whose static force is k dx.
+template <class V>
+V springOffset(const V& f, const V& k, unsigned mask = ~0u) noexcept {
+  V dx = V::Zero(f.size());
+  for (int i = 0; i < static_cast<int>(f.size()); ++i)
+    if (((mask >> i) & 1u) != 0 && k[i] > 0) dx[i] = f[i] / k[i];
+  return dx;
 }
 
 /// One registry entry per strategy (made from the strategy's type: see registry.cpp).

@@ -74,14 +74,13 @@ void BM_to320s(benchmark::State& state) {
   f.configure(&sim->model(), control::SafetyLimits{}, 1.0 / 300);
   const auto& s = sim->stack().state();
   const control::VecJ tau0 = sim->stack().result().tau;
-  const control::VecJ g = sim->stack().data().g;
   f.reset(tau0);
   control::SafetyInput in{s.q, s.qd, s.sig.mez_forc, s.sig.mez_xvel, false};
   for (auto _ : state) {
     ++in.sensor_sets;  // fresh data every cycle: the watchdogs stay quiet, no hold
     ++in.resolver_seq;
     control::VecJ tau = tau0;
-    f.apply(in, g, tau);
+    f.apply(in, tau);
     benchmark::DoNotOptimize(tau.data());
   }
 }

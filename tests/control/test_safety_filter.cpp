@@ -1,10 +1,10 @@
 // The safety filter after every strategy: what reaches the motors is finite and within the
 // torque and torque-rate limits; a non-finite command, too much measured force, joint speed, tool
 // speed or tool angular speed, a singular Jacobian, or a sensor or resolver that stops delivering
-// is a stop, named for what tripped, that holds the arm on gravity compensation and a joint PD.
+// is a stop, named for what tripped; its own cycle sends the torque sent last, and the control
+// stack's hold (test_stop_hold.cpp) runs from the next.
 #include <gtest/gtest.h>
 
-#include <Eigen/LU>
 #include <iterator>
 #include <limits>
 #include <string>
@@ -42,20 +42,20 @@ struct SafetyTest : ::testing::Test {
 TEST_F(SafetyTest, PassesAnOrdinaryCommandUnchanged) {
   VecJ tau = g + Vec6::Constant(0.5);
   const VecJ want = tau;
-  EXPECT_EQ(f.apply(calm(), g, tau), SafetyReason::kNone);
+  EXPECT_EQ(f.apply(calm(), tau), SafetyReason::kNone);
   EXPECT_EQ(tau, want);
 }
 
 TEST_F(SafetyTest, NaNNeverReachesTheMotorsAndStopsHoldingTheArm) {
   VecJ tau = g;
   tau[2] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(f.apply(calm(), g, tau), SafetyReason::kNonFinite);
+  EXPECT_EQ(f.apply(calm(), tau), SafetyReason::kNonFinite);
   ASSERT_TRUE(tau.allFinite());
-  // Holding at the stop pose: gravity compensation (no pose error, no velocity) = g.
+  // The torque sent last instead (here g, from reset).
   EXPECT_LT((tau - g).norm(), 1e-9);
   // Stays stopped, and an infinite command later changes nothing.
   VecJ inf = VecJ::Constant(6, std::numeric_limits<double>::infinity());
-  EXPECT_EQ(f.apply(calm(), g, inf), SafetyReason::kNonFinite);
+  EXPECT_EQ(f.apply(calm(), inf), SafetyReason::kNonFinite);
   EXPECT_TRUE(inf.allFinite());
 }
 
@@ -64,14 +64,14 @@ TEST_F(SafetyTest, ClampsToTheTorqueLimitsAndTheRateLimit) {
   // torque limit caps the magnitude (the paper's to320s check).
   VecJ big = VecJ::Constant(6, 1e6);
   VecJ tau = big;
-  f.apply(calm(), g, tau);
+  f.apply(calm(), tau);
   const double step = lim.torque_rate / 300.0;
   for (int j = 0; j < 6; ++j) {
     EXPECT_LE(tau[j], std::min(g[j] + step, lim.torque_limit[j]) + 1e-9) << j;
   }
   for (int k = 0; k < 300; ++k) {
     tau = big;
-    f.apply(calm(), g, tau);
+    f.apply(calm(), tau);
   }
   for (int j = 0; j < 6; ++j) EXPECT_DOUBLE_EQ(tau[j], lim.torque_limit[j]) << j;
   EXPECT_FALSE(f.stopped());  // saturation is not a stop
@@ -82,21 +82,21 @@ TEST_F(SafetyTest, ContactForceSpeedAndSingularityTripAStop) {
     SafetyInput in = calm();
     in.f_m[2] = lim.max_force + 1;
     VecJ tau = g;
-    EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kForceLimit);
+    EXPECT_EQ(f.apply(in, tau), SafetyReason::kForceLimit);
   }
   SetUp();
   {
     SafetyInput in = calm();
     in.xd[0] = lim.max_speed + 0.1;
     VecJ tau = g;
-    EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kSpeedLimit);
+    EXPECT_EQ(f.apply(in, tau), SafetyReason::kSpeedLimit);
   }
   SetUp();
   {
     SafetyInput in = calm();
     in.singular = true;
     VecJ tau = g;
-    EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kSingularity);
+    EXPECT_EQ(f.apply(in, tau), SafetyReason::kSingularity);
   }
 }
 
@@ -132,10 +132,10 @@ TEST_F(SafetyTest, JointSpeedTripsAtTheUrdfLimitPerJoint) {
     SafetyInput in = calm();
     in.qd[j] = -0.99 * m.velocity_limit[j];
     VecJ tau = g;
-    EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kNone) << j;
+    EXPECT_EQ(f.apply(in, tau), SafetyReason::kNone) << j;
     in = calm();
     in.qd[j] = -1.01 * m.velocity_limit[j];
-    EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kJointSpeed) << j;
+    EXPECT_EQ(f.apply(in, tau), SafetyReason::kJointSpeed) << j;
   }
   // 0 = not watched.
   lim.joint_speed = VecJ::Zero(6);
@@ -144,7 +144,7 @@ TEST_F(SafetyTest, JointSpeedTripsAtTheUrdfLimitPerJoint) {
   SafetyInput in = calm();
   in.qd[5] = 100;
   VecJ tau = g;
-  EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kNone);
+  EXPECT_EQ(f.apply(in, tau), SafetyReason::kNone);
 }
 
 TEST_F(SafetyTest, ToolAngularSpeedTripsOnTheNormOfTheTurnRate) {
@@ -152,17 +152,17 @@ TEST_F(SafetyTest, ToolAngularSpeedTripsOnTheNormOfTheTurnRate) {
   // 0.6 of the limit on each of three axes: the norm (1.04x) trips, no single axis would.
   in.xd.tail<3>().setConstant(0.6 * lim.max_turn);
   VecJ tau = g;
-  EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kTurnLimit);
+  EXPECT_EQ(f.apply(in, tau), SafetyReason::kTurnLimit);
   SetUp();
   in = calm();
   in.xd.tail<3>().setConstant(0.57 * lim.max_turn);  // norm 0.987x
-  EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kNone);
+  EXPECT_EQ(f.apply(in, tau), SafetyReason::kNone);
   lim.max_turn = 0;  // not watched
   f.configure(&m, lim, 1.0 / 300);
   f.reset(g);
   in = calm();
   in.xd[5] = 1e3;
-  EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kNone);
+  EXPECT_EQ(f.apply(in, tau), SafetyReason::kNone);
 }
 
 TEST_F(SafetyTest, SensorWatchdogTripsAfterTheDocumentedNumberOfSensorPeriods) {
@@ -173,23 +173,23 @@ TEST_F(SafetyTest, SensorWatchdogTripsAfterTheDocumentedNumberOfSensorPeriods) {
   ASSERT_DOUBLE_EQ(lim.sensor_timeout_periods, 5);
   VecJ tau = g;
   SafetyInput in = calm();
-  EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kNone);
+  EXPECT_EQ(f.apply(in, tau), SafetyReason::kNone);
   for (int k = 1; k <= 3; ++k) {
     in.resolver_seq += 1;  // resolvers fine, sensor silent
-    EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kNone) << k;
+    EXPECT_EQ(f.apply(in, tau), SafetyReason::kNone) << k;
   }
   in.resolver_seq += 1;
-  EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kSensorWatchdog);
+  EXPECT_EQ(f.apply(in, tau), SafetyReason::kSensorWatchdog);
   EXPECT_NEAR(f.sensorAge(), 4.0 / 300, 1e-12);
   // It holds the arm, and outranks the force check (a stale reading is no reading).
   SetUp();
   in = calm();
-  f.apply(in, g, tau);
+  f.apply(in, tau);
   for (int k = 0; k < 4; ++k) {
     in.resolver_seq += 1;
     if (k == 3) in.f_m[2] = 2 * lim.max_force;  // in the same cycle as the timeout
     tau = g + VecJ::Constant(6, 1.0);
-    f.apply(in, g, tau);
+    f.apply(in, tau);
   }
   EXPECT_EQ(f.reason(), SafetyReason::kSensorWatchdog);
   EXPECT_LT((tau - g).norm(), 6 * lim.torque_rate / 300);  // on the way to the hold (= g here)
@@ -209,75 +209,69 @@ TEST_F(SafetyTest, SensorWatchdogNeverTripsOnTheDropPattern) {
     }
     SafetyInput in = calm();
     in.sensor_sets = accepted;
-    ASSERT_EQ(f.apply(in, g, tau), SafetyReason::kNone) << "cycle " << k;
+    ASSERT_EQ(f.apply(in, tau), SafetyReason::kNone) << "cycle " << k;
   }
 }
 
 TEST_F(SafetyTest, ResolverWatchdogTripsOnAFrozenOrNonFiniteReading) {
   VecJ tau = g;
   SafetyInput in = calm();
-  f.apply(in, g, tau);
+  f.apply(in, tau);
   // Two stale cycles pass (resolver_timeout_cycles = 2), the third stops the arm.
   for (int k = 1; k <= 2; ++k) {
     in.sensor_sets += 1;
-    EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kNone) << k;
+    EXPECT_EQ(f.apply(in, tau), SafetyReason::kNone) << k;
   }
   in.sensor_sets += 1;
-  EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kResolverWatchdog);
+  EXPECT_EQ(f.apply(in, tau), SafetyReason::kResolverWatchdog);
   // A non-finite reading stops at once, and the hold stays finite.
   SetUp();
   in = calm();
   in.resolver_finite = false;
   tau = g;
-  EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kResolverWatchdog);
+  EXPECT_EQ(f.apply(in, tau), SafetyReason::kResolverWatchdog);
   EXPECT_TRUE(tau.allFinite());
 }
 
 TEST_F(SafetyTest, ClearingAStopKeepsTheWatchdogCounting) {
   VecJ tau = g;
   SafetyInput in = calm();
-  f.apply(in, g, tau);
+  f.apply(in, tau);
   for (int k = 0; k < 4; ++k) {
     in.resolver_seq += 1;
-    f.apply(in, g, tau);
+    f.apply(in, tau);
   }
   ASSERT_EQ(f.reason(), SafetyReason::kSensorWatchdog);
   f.clear();
   in.resolver_seq += 1;
-  EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kSensorWatchdog);  // still silent: stops again
+  EXPECT_EQ(f.apply(in, tau), SafetyReason::kSensorWatchdog);  // still silent: stops again
 }
 
-TEST_F(SafetyTest, AStopHoldsThePoseAgainstDrift) {
-  VecJ tau = g;
-  f.trip(SafetyReason::kOperator, q);
-  // The arm has sagged by 0.01 rad on joint 2 and moves: the hold pushes back and damps.
-  SafetyInput in = calm();
-  in.q[1] += 0.01;
-  in.qd[1] = 0.1;
-  gravity(m, d, in.q);
-  f.apply(in, d.g, tau);
-  EXPECT_LT(tau[1] - d.g[1], 0.0);  // restoring, towards q_hold
-  EXPECT_NEAR(tau[1] - d.g[1], -(f.holdKp()[1] * 0.01 + f.holdKd()[1] * 0.1),
-              1e-6 + lim.torque_rate / 300.0);
-}
-
-TEST_F(SafetyTest, TheHoldIsSizedOnEachJointsInertia) {
-  // kp = w^2 I_j, kd = 2 w I_j (w = hold_omega, I_j = 1/(D^-1)_jj): critically damped on every
-  // joint, so the sampled loop's kd T / I_j = 2 w T is the same small number (0.13 at 300 Hz,
-  // 20 rad/s) on the heavy shoulder and on the 0.001 kg m^2 wrist; fixed gains tuned on the
-  // shoulder would be far past the limit of 2 on the wrist.
-  massMatrix(m, d, q);
-  const VecJ I = effectiveJointInertia(d);
-  f.setHoldInertia(I);
-  const double w = lim.hold_omega;
-  const Eigen::MatrixXd Minv = Eigen::MatrixXd(d.M).inverse();
-  for (int j = 0; j < 6; ++j) {
-    EXPECT_NEAR(I[j], 1.0 / Minv(j, j), 1e-9 * I[j]) << j;
-    EXPECT_LE(I[j], d.M(j, j) * (1 + 1e-12)) << j;  // never more than the diagonal
-    EXPECT_NEAR(f.holdKp()[j], w * w * I[j], 1e-9 * I[j]) << j;
-    EXPECT_NEAR(f.holdKd()[j] / I[j] / 300.0, 2 * w / 300.0, 1e-12) << j;
+// The stop's own cycle sends the torque sent last (the load the arm had), never the cycle's
+// command: a press of 2.5 N m beyond gravity on joint 2 goes on being sent, and neither the NaN
+// that tripped the stop nor a command the strategy computed after an operator's stop appears.
+// (From the next cycle the control stack's hold computes the torque: test_stop_hold.cpp.)
+TEST_F(SafetyTest, TheStopCycleSendsTheTorqueSentLast) {
+  VecJ pressed = g;
+  pressed[1] += 2.5;
+  for (SafetyReason r : {SafetyReason::kOperator, SafetyReason::kNonFinite}) {
+    SetUp();
+    VecJ tau = pressed;
+    ASSERT_EQ(f.apply(calm(), tau), SafetyReason::kNone);
+    VecJ cmd = g;
+    if (r == SafetyReason::kNonFinite) {
+      cmd[3] = std::numeric_limits<double>::quiet_NaN();
+      EXPECT_EQ(f.apply(calm(), cmd), r);
+      EXPECT_LT((cmd - pressed).norm(), 1e-9) << cmd.transpose();
+    } else {
+      f.trip(r);
+      // Tripped between cycles: this cycle's torque is already the hold's (the control stack
+      // runs it in place of the strategy), passed through the limits, not replaced.
+      cmd[1] -= 30;  // 32.5 N m below the last: inside the rate limit's 66.7 N m a cycle
+      EXPECT_EQ(f.apply(calm(), cmd), r);
+      EXPECT_NEAR(cmd[1], g[1] - 30, 1e-9);
+    }
   }
-  EXPECT_GT(f.holdKp()[0] / f.holdKp()[5], 1000.0);  // the shoulder against 0.00093 kg m^2
 }
 
 }  // namespace
