@@ -6,15 +6,10 @@
 #include <cstdio>
 #include <string>
 
-#include "app/config/urdf_loader.hpp"
+#include "common/eq1.hpp"
 #include "common/run_forcelab.hpp"
-#include "control/model/arm_model.hpp"
-#include "control/model/task_math.hpp"
-#include "physics/world.hpp"
 
 namespace ft = forcelab::testing;
-using forcelab::control::Mat6;
-using forcelab::control::Vec6;
 
 namespace {
 
@@ -50,17 +45,11 @@ TEST(Issue2Slice, IntegralReachesReferenceDespiteTorqueScale) {
   EXPECT_EQ(r.summary.value("contact_losses", -1), 0);
 }
 
-// Eq. 1 with an actuator that delivers s times the commanded torque. At rest (xdot = 0) the arm
-// delivers s (J^T F + g) and holds J^T f_m + g (f_m: the tool's force on the table, task frame),
-// so f_m = s F - (1 - s) J^-T g. Row z, with F_z = f_c + Kfp (f_c - f_m,z):
-//   f_m,z = (s (1 + Kfp) f_c + r_z) / (1 + s Kfp),  r = -(1 - s) J^-T g(q)
-// (the free axes' position errors only change rows x..rz). J and g come from the control model of
-// the same URDF at the final pose, found by inverse kinematics from the logged MezP (task frame:
-// z_task = -Z world). Tolerance 0.4 N (1.6% of ~25 N): the law uses MezForc, which differs from
-// TrueForc by the weight-compensation and bias residue (~0.2 N, entering times s Kfp / (1 + s Kfp)
-// = 0.3), the residual motion and noise wander (~0.1 N), and the pose from 16-bit resolvers (1e-4
-// rad, changing g by far less). A law without feedforward or without the s factor misses by
-// several N.
+// Eq. 1 with an actuator that delivers s times the commanded torque (common/eq1.hpp). Tolerance
+// 0.4 N (1.6% of ~25 N): the law uses MezForc, which differs from TrueForc by the
+// weight-compensation and bias residue (~0.2 N, entering times s Kfp / (1 + s Kfp) = 0.3), the
+// residual motion and noise wander (~0.1 N), and the pose from 16-bit resolvers (1e-4 rad,
+// changing g by far less). A law without feedforward or without the s factor misses by several N.
 TEST(Issue2Slice, ProportionalErrorMatchesEquation1) {
   const double s = 0.85, Kfp = 0.5, fc = 10.0;
   const auto r =
@@ -71,40 +60,8 @@ TEST(Issue2Slice, ProportionalErrorMatchesEquation1) {
   EXPECT_NEAR(ft::mean(ft::window(r.log, "RefForc[2]", 2.5, 3.0)), fc, 1e-9);
   const double f = ft::mean(ft::window(r.log, "TrueForc[2]", 2.5, 3.0));
 
-  std::string err;
-  const auto desc =
-      forcelab::app::loadArm(ft::assetDir() + "/arms/ddarm2.urdf", "ft_sensor", "tool_tip", err);
-  ASSERT_TRUE(desc) << err;
-  const auto model = forcelab::control::buildModel(*desc);
-  forcelab::control::ArmData d = forcelab::control::makeData(model);
-  const forcelab::control::Iso3 world_task =
-      forcelab::physics::taskFrame(forcelab::physics::SurfaceSpec{});
-  // Final pose in the world, from the last 0.5 s of MezP (mean: the tool is at rest).
-  Vec6 x;
-  for (int i = 0; i < 6; ++i)
-    x[i] = ft::mean(ft::window(r.log, "MezP[" + std::to_string(i) + "]", 2.5, 3.0));
-  forcelab::control::Iso3 task_tool = forcelab::control::Iso3::Identity();
-  task_tool.translation() = x.head<3>();
-  task_tool.linear() = forcelab::control::expRotation(x.tail<3>());
-  const forcelab::control::Iso3 target = world_task * task_tool;
-  Vec6 q;
-  q << 0.0, -0.3688, 1.1910, 0.0, 0.7486, 0.0;
-  for (int it = 0; it < 50; ++it) {
-    forcelab::control::fkjij(model, d, q, forcelab::control::Mat3::Identity());
-    const Vec6 e = forcelab::control::poseError(target, d.tool_pose);
-    q += forcelab::control::solveTaskTwist(d, e);
-    if (e.norm() < 1e-10) break;
-  }
-  forcelab::control::fkj(model, d, q);
-  ASSERT_LT(forcelab::control::poseError(target, d.tool_pose).norm(), 1e-8);
-  forcelab::control::gravity(model, d, q);
-  Mat6 R6 = Mat6::Zero();
-  R6.topLeftCorner<3, 3>() = world_task.linear().transpose();
-  R6.bottomRightCorner<3, 3>() = world_task.linear().transpose();
-  const Mat6 J = R6 * d.J;  // task-frame Jacobian of the tool point
-  const Vec6 w = J.transpose().fullPivLu().solve(d.g);
-  const double r_z = -(1 - s) * w[2];
-  const double predicted = (s * (1 + Kfp) * fc + r_z) / (1 + s * Kfp);
+  const ft::Eq1 eq1 = ft::eq1Prediction(r.log, 2.5, 3.0, s, Kfp, fc);
+  const double predicted = eq1.predicted, r_z = eq1.r_z;
   std::printf(
       "[slice] proportional Kfp 0.5, torque_scale 0.85: TrueForc %.3f N, MezForc %.3f N, "
       "eq. 1 predicts %.3f N (r_z %.3f N)\n",
