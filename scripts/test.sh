@@ -50,11 +50,11 @@ CC=clang CXX=clang++ ./scripts/configure.sh build-asan -DCMAKE_BUILD_TYPE=RelWit
 cmake --build build-asan -j"$JOBS"
 # Every test again, except: the long physics suites (the paper's findings, Issue2Slice, the
 # Panda's findings and shipped scenarios, the free-axis law over 5 850 poses, the hybrid switch's
-# 10 s noise presses, 36 turns over the workspace), which under the sanitizers only repeat the
-# Release run's physics at several times the cost; and Newcomer, which configures scratch CMake
-# folders (it tests the scripts, not our code).
+# 10 s noise presses, 36 turns over the workspace, the safety stops' holds on both arms), which
+# under the sanitizers only repeat the Release run's physics at several times the cost; and
+# Newcomer, which configures scratch CMake folders (it tests the scripts, not our code).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Issue2Slice|Newcomer|PandaFindings|PandaScenarios|FreeAxis|HybridNoise|Teleop)\.'
+  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Issue2Slice|Newcomer|PandaFindings|PandaScenarios|FreeAxis|HybridNoise|Teleop|StopHold)\.'
 
 step "ThreadSanitizer (threaded tests)"
 # Only the program and the test program of its threads (tests/threads/); GCC's -g1 is its line
@@ -65,7 +65,7 @@ TSAN_FLAGS="-O2 -g1 -DNDEBUG"
   -DFORCELAB_BUILD_BENCH=OFF -DFORCELAB_BUILD_UI=OFF
 cmake --build build-tsan -j"$JOBS" --target forcelab forcelab_tests_threads
 TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan --output-on-failure --timeout 600 \
-  -R '^(SpscQueue|TripleBuffer|TelemetryRing|PeriodicThread|StopSignals|Histogram|Realtime|SweepRunner)'
+  -R '^(SpscQueue|TripleBuffer|TelemetryRing|LogRing|PeriodicThread|StopSignals|Histogram|Realtime|SweepRunner)'
 
 step "Fuzzing the scenario parser for ${FUZZ_SECONDS} s"
 corpus=$(mktemp -d)
