@@ -93,6 +93,7 @@ int writeWhole(const sweep::Spec& spec, const std::string& sweep_json, const std
 /// The terminal's progress line.
 struct ProgressPrinter {
   bool tty = ::isatty(2) != 0;
+  bool by_expectations = false;  // the spec classifies by expectations: their class is shown
   double last_print = -1e9;
   std::size_t width = 0;
   void operator()(const sweep::Progress& p) {
@@ -111,6 +112,7 @@ struct ProgressPrinter {
     std::string line = head;
     line += ";";
     for (an::Outcome o : an::kOutcomes) {
+      if (o == an::Outcome::kFailedExpectation && !by_expectations) continue;
       line += ' ';
       line += an::outcomeName(o);
       line += ' ';
@@ -286,8 +288,20 @@ int runSweep(int argc, char** argv) {
   ScenarioError se;
   ParseOptions fixed;
   fixed.overrides = sets;
+  // The points read their expectations only when the sweep classifies by them (Runner::run).
+  if (!spec->by_expectations) fixed.overrides.push_back(dropExpectations());
   auto base = parseScenarioText(*base_text, spec->scenario_path, FORCELAB_ASSET_DIR, se, fixed);
   if (!base) return invalid(se.str());
+  if (spec->by_expectations && base->expect.empty()) {
+    ConfigError ae;
+    ae.file = spec->file;
+    ae.line = spec->classify_line;
+    ae.key = "classify";
+    ae.message = "found expectations, but the base scenario " + spec->scenario_path +
+                 " has no expect: block; allowed metrics, or a base scenario with expectations";
+    return invalid(ae.str());
+  }
+  spec->expectations = base->expect.size();
   std::vector<int> metric_axes;
   for (int a = 0; a < control::kAxes; ++a)
     if (base->hybrid.force_axes[static_cast<std::size_t>(a)]) metric_axes.push_back(a);
@@ -340,6 +354,7 @@ int runSweep(int argc, char** argv) {
     if (ec) return invalid("--keep-logs: cannot create " + ro.logs_dir + ": " + ec.message());
   }
   ProgressPrinter printer;
+  printer.by_expectations = spec->by_expectations;
   ro.progress = [&printer](const sweep::Progress& p) { printer(p); };
   const sweep::Runner runner(*spec, *base_text, FORCELAB_ASSET_DIR, metric_axes);
   std::vector<sweep::PointResult> results;

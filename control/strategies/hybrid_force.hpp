@@ -58,18 +58,11 @@ inline constexpr ParamSpec kKvSpec{
         "active damping on force axes and velocity gain on free axes (eq. 1-6, 25); paper used "
         "10 N s/m on the real arm. Rotational defaults are small because the wrist is light "
         "(joint 6: 0.001 kg m^2): Kv T / I must stay well below 2 at 300 Hz"};
-// Kp about the tool's x and y holds the tool upright while it presses: with its tip held on the
-// surface (friction), the tool can only turn about the tip, and the arm's push through the wrist
-// centre L = 0.2 m above it tips it over once F L exceeds the stiffness the actuators deliver,
-// s Kp (a column buckling: F_cr = s Kp / L). At 30 N m/rad a 35 % actuator error (s = 0.65) put
-// F_cr at 97 N, under the 134 N strike of the arm sagging onto a 2e4 N/m table, and the tool rocked
-// +-1.2 rad at 5 rad/s until the joint speed limit stopped it (issue 18). 60 N m/rad keeps F_cr
-// above the 150 N force limit down to s = 0.5.
 inline constexpr ParamSpec kKpSpec{
     .name = "Kp",
     .unit = "N/m",
     .rot_unit = "N m/rad",
-    .def = axes6(1500, 1500, 1500, 60, 60, 3),
+    .def = axes6(1500, 1500, 1500, 30, 30, 3),
     .min = 0,
     .max = 1e5,
     .doc = "position stiffness on free (position-controlled) axes (eq. 25)"};
@@ -106,6 +99,7 @@ class HybridForce final : public Tuned<HybridForce<Law>, typename Law::Gains, Hy
 
   void reset(const CycleState& s, ArmData& d) noexcept override {
     posture_.reset(s);
+    limit_.invalidate();
     prev_ = s.sig.shybrid;
     f_prev_ = taskWrenchFor(d, s.tau_last - d.g);  // the wrench the previous torque held
     for (int i = 0; i < kAxes; ++i)
@@ -116,7 +110,7 @@ class HybridForce final : public Tuned<HybridForce<Law>, typename Law::Gains, Hy
     const Gains& g = this->g_;
     // eq. 25 on the free axes (free_axis.hpp), the law on the force axes.
     const auto free = static_cast<std::uint8_t>(~s.sig.shybrid.bits & d.axes & kAllAxes);
-    Vec6 f = freeAxisLaw(g.Kp, g.Kv, s, d, free, tau_limit_);
+    Vec6 f = freeAxisLaw(g.Kp, g.Kv, s, d, free, limit_, f_limit_);
     for (int i = 0; i < kAxes; ++i) {
       if (s.sig.shybrid.force(i)) {
         if (!prev_.force(i)) law_.start(i, s, g, f_prev_[i]);
@@ -125,7 +119,7 @@ class HybridForce final : public Tuned<HybridForce<Law>, typename Law::Gains, Hy
     }
     prev_ = s.sig.shybrid;
     f_prev_ = f;
-    tau = jointTorquesFor(d, f) + d.g + tau_limit_;
+    tau = jointTorquesFor(d, Vec6(f + f_limit_)) + d.g;
     if (hasNullSpace(*s.model)) addPostureTorque(d, postureTerm(s, posture_.q_n, g.Kn, g.Dn), tau);
   }
 
@@ -157,7 +151,8 @@ class HybridForce final : public Tuned<HybridForce<Law>, typename Law::Gains, Hy
   Posture posture_;
   HybridMask prev_;
   Vec6 f_prev_ = Vec6::Zero();  // the task force of the previous cycle
-  VecJ tau_limit_ = VecJ::Zero(kMaxJoints);
+  FreeAxisLimit limit_;
+  Vec6 f_limit_ = Vec6::Zero();  // the damping limit's wrench (free_axis.hpp)
 };
 
 }  // namespace forcelab::control

@@ -298,7 +298,9 @@ void checkHold(Arm arm, Family fam, HoldCause cause, bool release_trigger = fals
   EXPECT_LE(h.clear_peak, 1.3 * cmd + 1.0) << what;
   // Contact after the clear, where the command still presses: with the trigger released the
   // present command is 0 N, and the law leaving the surface is what it was told to do.
-  if (!release_trigger) EXPECT_EQ(h.clear_contact_lost, 0) << what;
+  if (!release_trigger) {
+    EXPECT_EQ(h.clear_contact_lost, 0) << what;
+  }
 }
 
 }  // namespace

@@ -118,15 +118,16 @@ TEST(LogRing, TheOldestRowIsNeverReadTorn) {
 }
 
 // Export CSV in a loop while the writer runs: every row of every export parses back to one whole
-// row (its columns all from the index its t names), consecutive rows, and the export counts what
-// it could not read as lost.
+// row (its columns all from the index its t names), and rows are consecutive except where the
+// export counts what it could not read as lost (on a loaded machine an export can be lapped by the
+// writer: those rows are refused, never torn, and each gap is at most the export's lost count).
 TEST(LogRing, ExportsInALoopHoldOnlyWholeRows) {
   app::RunLog log;
   log.reserve(512);
   log.controller_names.assign(256, "integral");
   ft::TempDir dir("forcelab-ring");
   int exports = 0;
-  std::uint64_t rows = 0, bad = 0;
+  std::uint64_t rows = 0, bad = 0, gaps = 0;
   {
     Writer w(log, 10000);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // wrapped
@@ -161,13 +162,19 @@ TEST(LogRing, ExportsInALoopHoldOnlyWholeRows) {
             ok = false;  // the SHybrid and contact columns hold bits of k: 0 or 1
           }
         }
-        if (!ok || (prev_t >= 0 && t != prev_t + 1)) ++bad;
+        if (!ok) ++bad;
+        if (prev_t >= 0 && t != prev_t + 1) {
+          // A gap: rows refused while the writer lapped them, all counted as lost.
+          if (!(t > prev_t) || t - prev_t - 1 > static_cast<double>(res.lost)) ++bad;
+          ++gaps;
+        }
         prev_t = t;
       }
     }
   }
-  std::printf("[log ring] %d exports, %llu rows, %llu bad\n", exports,
-              static_cast<unsigned long long>(rows), static_cast<unsigned long long>(bad));
+  std::printf("[log ring] %d exports, %llu rows, %llu gaps (counted lost), %llu bad\n", exports,
+              static_cast<unsigned long long>(rows), static_cast<unsigned long long>(gaps),
+              static_cast<unsigned long long>(bad));
   EXPECT_GT(exports, 10);
   EXPECT_EQ(bad, 0u);
 }
