@@ -97,6 +97,7 @@ void inputPanel(UiModel& m, UiRequests& req) {
     dimText(m, "no gamepad connected");
   }
   text(m, "the arm follows: %s", in.source.c_str());
+  if (m.run.safety_stop) colorText(m, kBad, "safety stop: deflections ignored until cleared");
   if (in.connected) {
     if (in.rumble_available) {
       bool on = in.rumble_enabled;

@@ -378,10 +378,14 @@ inline constexpr std::array kScenarioRows = {
            {}, closed(0, 1000, "rad/s")),
     num<S>("safety.torque_rate", AT(S, safety.limits.torque_rate),
            "N m/s, per-joint torque rate limit", positive(1e9, "N m/s")),
-    num<S>("safety.hold_omega", AT(S, safety.limits.hold_omega),
+    num<S>("safety.hold_omega", AT(S, safety.limits.hold.omega),
            "rad/s, the hold after a stop: a joint PD on each joint's inertia, critically damped "
            "at this (default 20)",
            positive(100, "rad/s")),
+    num<S>("safety.unload_force", AT(S, safety.limits.hold.unload_force),
+           "N, the contact force a measured-force or speed stop unloads to before it holds "
+           "(default 2)",
+           closed(0, 1e5, "N"), "below safety.max_force"),
     whole<S>("safety.overrun_limit", AT(S, safety.overrun_limit),
              "consecutive real-time overruns that stop the run (default: 33 ms of them, 10 at "
              "300 Hz, in cycles of rates.control)",
@@ -465,6 +469,17 @@ void hysteresis(const Scenario& s, const Ctx& c) {
   throw cfg::Fail{"hybrid.to_force", c.lineOf("hybrid.to_force"), buf};
 }
 
+void unloadBelowLimit(const Scenario& s, const Ctx& c) {
+  const control::SafetyLimits& l = s.safety.limits;
+  if (l.hold.unload_force < l.max_force) return;
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "found unload_force %g N not below max_force %g N; allowed unload_force < "
+                "max_force (a stop unloads below the limit)",
+                l.hold.unload_force, l.max_force);
+  throw cfg::Fail{"safety.unload_force", c.lineOf("safety.unload_force"), buf};
+}
+
 void cyclesBounded(const Scenario& s, const Ctx& c) {
   if (s.duration * s.rates.control <= kMaxCycles) return;
   char buf[160];
@@ -504,6 +519,7 @@ void afterPhase(int phase, Scenario& s, Ctx& c) {
   } else if (phase == 1) {
     ratesAgree(s, c);
     hysteresis(s, c);
+    unloadBelowLimit(s, c);
     rateScaled(s, c);
   } else {
     cyclesBounded(s, c);

@@ -68,23 +68,16 @@ std::string SafetyFilter::configure(const ArmModel* model, const SafetyLimits& l
         positive("safety max_turn", l.max_turn, true),
         positive("safety torque_rate", l.torque_rate), positive("sensor rate", l.sensor_rate),
         positive("sensor timeout periods", l.sensor_timeout_periods),
-        positive("hold omega", l.hold_omega), positive("resolver timeout", l.resolver_timeout_s),
-        positive("control period", dt)})
+        positive("hold omega", l.hold.omega), positive("unload force", l.hold.unload_force, true),
+        positive("unload tau", l.hold.unload_tau), positive("brake periods", l.hold.brake_periods),
+        positive("resolver timeout", l.resolver_timeout_s), positive("control period", dt)})
     if (!e.empty()) return e;
   model_ = model;
   lim_ = l;
   dt_ = dt;
   last_.setZero(n);
-  q_hold_.setZero(n);
   primed_ = false;
-  setHoldInertia(VecJ::Ones(n));
   return {};
-}
-
-void SafetyFilter::trip(SafetyReason r, const VecJ& q) noexcept {
-  if (reason_ != SafetyReason::kNone) return;
-  reason_ = r;
-  q_hold_ = q;
 }
 
 SafetyReason SafetyFilter::check(const SafetyInput& in, const VecJ& tau) noexcept {
@@ -104,7 +97,7 @@ SafetyReason SafetyFilter::check(const SafetyInput& in, const VecJ& tau) noexcep
   return SafetyReason::kNone;
 }
 
-SafetyReason SafetyFilter::apply(const SafetyInput& in, const VecJ& g, VecJ& tau) noexcept {
+SafetyReason SafetyFilter::apply(const SafetyInput& in, VecJ& tau) noexcept {
   // Watchdogs: the counters must advance.
   if (!primed_) {
     primed_ = true;
@@ -127,18 +120,12 @@ SafetyReason SafetyFilter::apply(const SafetyInput& in, const VecJ& g, VecJ& tau
     }
   }
   if (reason_ == SafetyReason::kNone) {
-    const SafetyReason r = check(in, tau);
-    if (r != SafetyReason::kNone) trip(r, in.q);
-  }
-  if (reason_ != SafetyReason::kNone) {
-    // Hold: gravity compensation and a stiff joint PD on the pose at the stop.
-    const int n = static_cast<int>(in.q.size());
-    tau.resize(n);
-    for (int j = 0; j < n; ++j) {
-      const double qd = std::isfinite(in.qd[j]) ? in.qd[j] : 0.0;
-      tau[j] = g[j] + hold_kp_[j] * (q_hold_[j] - in.q[j]) - hold_kd_[j] * qd;
-    }
-    if (!tau.allFinite()) tau.setZero();
+    reason_ = check(in, tau);
+    // The stop's own cycle sends what was sent last (the load the arm had): never this cycle's
+    // command, which may be what tripped it. The hold starts from it next cycle.
+    if (reason_ != SafetyReason::kNone) tau = last_;
+  } else if (!tau.allFinite()) {
+    tau = last_;
   }
   // Torque rate limit, then torque limits (to320s).
   const double max_step = lim_.torque_rate * dt_;

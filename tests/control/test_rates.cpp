@@ -54,15 +54,15 @@ TEST(Rates, TheResolverWatchdogWaitsTheSameTimeAtAnyControlRate) {
     f.reset(g);
     control::SafetyInput in{VecJ::Zero(6), VecJ::Zero(6), Vec6::Zero(), Vec6::Zero()};
     VecJ tau = g;
-    f.apply(in, g, tau);  // primes the watchdogs
+    f.apply(in, tau);  // primes the watchdogs
     // The stale cycles that fit in the timeout (the watchdog looks once a cycle).
     const long allowed = static_cast<long>(std::floor(lim.resolver_timeout_s * rate + 1e-9));
     for (long k = 1; k <= allowed; ++k) {
       in.sensor_sets += 1;  // the force sensor keeps delivering
-      ASSERT_EQ(f.apply(in, g, tau), SafetyReason::kNone) << rate << " Hz, stale cycle " << k;
+      ASSERT_EQ(f.apply(in, tau), SafetyReason::kNone) << rate << " Hz, stale cycle " << k;
     }
     in.sensor_sets += 1;
-    EXPECT_EQ(f.apply(in, g, tau), SafetyReason::kResolverWatchdog) << rate;
+    EXPECT_EQ(f.apply(in, tau), SafetyReason::kResolverWatchdog) << rate;
     EXPECT_NEAR(static_cast<double>(allowed) / rate, 2.0 / 300, 1.0 / rate) << rate;
   }
 }
