@@ -11,6 +11,7 @@
 #include "app/output/screenshot.hpp"
 #include "app/runtime/live_session.hpp"
 #include "app/runtime/rt.hpp"
+#include "app/runtime/run_fast.hpp"
 #include "app/runtime/simulation.hpp"
 
 namespace forcelab::app {
@@ -18,15 +19,6 @@ namespace forcelab::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-/// Runs every cycle as fast as the machine allows (single thread: deterministic).
-void runFast(Simulation& sim) {
-  while (!sim.finished() && !stop_signals::requested()) {
-    const auto t0 = Clock::now();
-    sim.cycle();
-    sim.recordCycleTime(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-  }
-}
 
 /// Runs the same cycles in the periodic real-time thread, paced at the control rate.
 bool runRealtime(std::unique_ptr<Simulation>& sim, std::string& timing, std::string& err) {

@@ -11,6 +11,7 @@
 #include "app/config/scenario.hpp"
 #include "app/output/log_csv.hpp"
 #include "app/runtime/rt.hpp"
+#include "app/runtime/run_fast.hpp"
 #include "app/runtime/simulation.hpp"
 #include "app/sweep/results.hpp"
 
@@ -28,7 +29,8 @@ Runner::Runner(const Spec& spec, std::string base_text, std::string asset_dir,
       asset_dir_(std::move(asset_dir)),
       metric_axes_(std::move(metric_axes)) {}
 
-PointResult Runner::run(std::size_t index, const std::string& logs_dir) const {
+PointResult Runner::run(std::size_t index, const std::string& logs_dir,
+                        const std::atomic<bool>* cancel) const {
   PointResult out;
   out.index = index;
   auto invalid = [&](const std::string& reason) {
@@ -45,11 +47,8 @@ PointResult Runner::run(std::size_t index, const std::string& logs_dir) const {
   std::string err;
   std::unique_ptr<Simulation> sim = Simulation::create(*sc, err);
   if (!sim) return invalid(oneLine(err));
-  while (!sim->finished()) {
-    // A sweep point runs to its end unless the user interrupts (checked every 1024 cycles).
-    if ((sim->cycleIndex() & 1023) == 0 && stop_signals::requested()) return out;
-    sim->cycle();
-  }
+  // A sweep point runs to its end unless the user interrupts.
+  if (!runFast(*sim, cancel)) return out;
   const analysis::RunMetrics m = analysis::computeMetrics(analysis::signalsOf(sim->log()));
   out.cls = analysis::classify(m);
   out.row = resultsRow(spec_, index, metric_axes_, &m, out.cls, "");
@@ -75,11 +74,14 @@ bool Runner::runAll(const RunOptions& opt, std::vector<PointResult>& results,
   std::atomic<bool> failed{false};
   std::mutex mu;
   std::condition_variable cv;
+  auto stopped = [&opt] {
+    return stop_signals::requested() || (opt.cancel != nullptr && opt.cancel->load());
+  };
   auto worker = [&] {
-    while (!stop_signals::requested() && !failed.load()) {
+    while (!stopped() && !failed.load()) {
       const std::size_t k = next.fetch_add(1);
       if (k >= indices.size()) break;
-      PointResult r = run(indices[k], opt.logs_dir);
+      PointResult r = run(indices[k], opt.logs_dir, opt.cancel);
       if (r.row.empty()) {  // interrupted mid-run, or its log could not be written
         if (!r.error.empty()) {
           std::lock_guard<std::mutex> lock(mu);
@@ -115,7 +117,7 @@ bool Runner::runAll(const RunOptions& opt, std::vector<PointResult>& results,
     std::unique_lock<std::mutex> lock(mu);
     while (true) {
       cv.wait_for(lock, std::chrono::duration<double>(opt.progress_period_s));
-      if (done.load() == indices.size() || stop_signals::requested() || failed.load()) break;
+      if (done.load() == indices.size() || stopped() || failed.load()) break;
       lock.unlock();
       report();
       lock.lock();
@@ -123,7 +125,7 @@ bool Runner::runAll(const RunOptions& opt, std::vector<PointResult>& results,
   }
   for (auto& t : threads) t.join();
   report();
-  return !stop_signals::requested() && !failed.load() && done.load() == indices.size();
+  return !stopped() && !failed.load() && done.load() == indices.size();
 }
 
 }  // namespace forcelab::app::sweep

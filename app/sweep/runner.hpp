@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -36,6 +37,9 @@ struct RunOptions {
   std::string logs_dir;               // non-empty: write each run's log there as INDEX.csv
   std::function<void(const Progress&)> progress;  // called on the calling thread
   double progress_period_s = 0.5;
+  /// A stop of the caller's own besides SIGINT/SIGTERM (the Python module's Ctrl-C): when set,
+  /// the workers stop within a cycle of their runs, as on a stop signal. nullptr: none.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 class Runner {
@@ -44,11 +48,13 @@ class Runner {
   Runner(const Spec& spec, std::string base_text, std::string asset_dir,
          std::vector<int> metric_axes);
 
-  /// One point, start to end (thread-safe; nothing shared but read-only data).
-  [[nodiscard]] PointResult run(std::size_t index, const std::string& logs_dir = {}) const;
+  /// One point, start to end (thread-safe; nothing shared but read-only data). Stopped by a stop
+  /// signal or `cancel` (see RunOptions::cancel): an empty row.
+  [[nodiscard]] PointResult run(std::size_t index, const std::string& logs_dir = {},
+                                const std::atomic<bool>* cancel = nullptr) const;
   /// The points of the shard, spread over the workers; results in index order. False when it
-  /// stopped early: SIGINT or SIGTERM arrived (app::stop_signals; `err` empty), or a log could not
-  /// be written (`err`).
+  /// stopped early: SIGINT or SIGTERM arrived (app::stop_signals) or opt.cancel was set (`err`
+  /// empty both), or a log could not be written (`err`).
   bool runAll(const RunOptions& opt, std::vector<PointResult>& results, std::string& err) const;
 
   [[nodiscard]] const std::vector<int>& metricAxes() const { return metric_axes_; }
