@@ -93,6 +93,8 @@ void row(std::string& out, const LogRow& r, int joints,
 
 }  // namespace
 
+void appendEventName(std::string& out, const LogRow& r) { eventName(out, r); }
+
 std::string logHeader(int joints) {
   std::string h = "t";
   for (const auto& f : control::kPaperSignalFields<control::Float6>) names(h, f.name, 6);

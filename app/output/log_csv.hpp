@@ -16,6 +16,10 @@ namespace forcelab::app {
 /// The header row for an arm of `joints` joints (Tau has one column per joint).
 std::string logHeader(int joints);
 
+/// Appends the row's `event` cell ("switch:impact", "gains:Kfi", "zero_sensor"...; nothing when
+/// no event).
+void appendEventName(std::string& out, const LogRow& r);
+
 struct CsvResult {
   std::uint64_t rows = 0;  // rows written
   std::uint64_t lost = 0;  // rows overwritten by the control thread before they could be read

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -115,6 +116,13 @@ class RunLog {
     if (w > cap_ && index < w - cap_) return false;  // lapped while we copied
     std::memcpy(&out, buf, sizeof(LogRow));
     return true;
+  }
+
+  /// The ring's storage, for readers of a log no thread appends to any more (a finished run: the
+  /// Python module hands its columns to numpy as views): slot k (row k until the ring wraps, i.e.
+  /// while written() <= capacity()) starts at data() + k * kRowBytes and holds a LogRow.
+  [[nodiscard]] const std::byte* data() const noexcept {
+    return reinterpret_cast<const std::byte*>(words_.data());
   }
 
   /// Controller names by index (filled before the run).
