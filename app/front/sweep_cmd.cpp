@@ -24,6 +24,7 @@
 #include "app/output/atomic_file.hpp"
 #include "app/output/run_outputs.hpp"
 #include "app/runtime/rt.hpp"
+#include "app/sweep/prepare.hpp"
 #include "app/sweep/results.hpp"
 #include "app/sweep/runner.hpp"
 #include "app/sweep/spec.hpp"
@@ -276,53 +277,11 @@ int runSweep(int argc, char** argv) {
   if (out.empty() && !points_only) return usage("needs --out DIR");
 
   ConfigError ce;
-  std::optional<sweep::Spec> spec = sweep::parseSpec(spec_path, FORCELAB_ASSET_DIR, ce);
-  if (!spec) return invalid(ce.str());
-  spec->fixed = sets;
-  std::optional<std::string> base_text =
-      readConfigFile(spec->scenario_path, kMaxScenarioBytes, "scenario", ce);
-  if (!base_text) return invalid(ce.str());
-  // The base scenario with the fixed overrides must be valid: it sizes the metric columns.
-  ScenarioError se;
-  ParseOptions fixed;
-  fixed.overrides = sets;
-  auto base = parseScenarioText(*base_text, spec->scenario_path, FORCELAB_ASSET_DIR, se, fixed);
-  if (!base) return invalid(se.str());
-  std::vector<int> metric_axes;
-  for (int a = 0; a < control::kAxes; ++a)
-    if (base->hybrid.force_axes[static_cast<std::size_t>(a)]) metric_axes.push_back(a);
-  // An axis none of whose values the scenario accepts (the other axes at their first values) is
-  // the spec's error, not the points'.
-  for (std::size_t k = 0; k < spec->axes.size(); ++k) {
-    const sweep::Axis& axis = spec->axes[k];
-    std::string first;
-    bool any_ok = false;
-    for (const std::string& v : axis.values) {
-      ParseOptions po = fixed;
-      int mine = -1;
-      for (std::size_t j = 0; j < spec->axes.size(); ++j) {
-        if (j == k) mine = static_cast<int>(po.overrides.size());
-        po.overrides.push_back(
-            makeOverride(spec->axes[j].key, j == k ? v : spec->axes[j].values[0]));
-      }
-      ScenarioError e;
-      if (parseScenarioText(*base_text, spec->scenario_path, FORCELAB_ASSET_DIR, e, po) ||
-          overrideFor(po, e.key) != mine) {
-        any_ok = true;
-        break;
-      }
-      if (first.empty()) first = e.str();
-    }
-    if (!any_ok) {
-      ConfigError ae;
-      ae.file = spec->file;
-      ae.line = axis.line;
-      ae.key = "axes." + axis.key;
-      ae.message = "found no value the scenario accepts (" + first +
-                   "); allowed a scenario key and values valid for it";
-      return invalid(ae.str());
-    }
-  }
+  std::optional<sweep::Prepared> prep =
+      sweep::prepareSweep(spec_path, sets, FORCELAB_ASSET_DIR, ce);
+  if (!prep) return invalid(ce.str());
+  const sweep::Spec* spec = &prep->spec;
+  const std::vector<int>& metric_axes = prep->metric_axes;
   if (points_only) {
     std::printf("%zu\n", spec->points());
     return 0;
@@ -341,7 +300,7 @@ int runSweep(int argc, char** argv) {
   }
   ProgressPrinter printer;
   ro.progress = [&printer](const sweep::Progress& p) { printer(p); };
-  const sweep::Runner runner(*spec, *base_text, FORCELAB_ASSET_DIR, metric_axes);
+  const sweep::Runner runner(*spec, prep->base_text, FORCELAB_ASSET_DIR, metric_axes);
   std::vector<sweep::PointResult> results;
   const bool complete = runner.runAll(ro, results, err);  // SIGINT/SIGTERM: the program's handler
   if (!complete) {
