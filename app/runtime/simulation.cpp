@@ -118,19 +118,25 @@ std::string axesNotice(int nj, control::AxisSet axes) {
 
 }  // namespace
 
-control::ParamValues Simulation::paramsFor(
-    const control::StrategyInfo& info,
-    const std::map<std::string, control::GainValue>& gains) const {
-  control::ParamValues p = control::defaultParams(info, model_.nj, &joint_inertia_);
+control::ParamValues startParams(const Scenario& sc, int joints, const control::VecJ& joint_inertia,
+                                 const control::StrategyInfo& info,
+                                 const std::map<std::string, control::GainValue>& gains) {
+  control::ParamValues p = control::defaultParams(info, joints, &joint_inertia);
   for (std::size_t i = 0; i < info.params.size(); ++i) {
     const auto& spec = info.params[i];
-    if (spec.default_from == "filters.force_cutoff") p.v[i].setConstant(sc_.filters.force_cutoff);
+    if (spec.default_from == "filters.force_cutoff") p.v[i].setConstant(sc.filters.force_cutoff);
   }
   for (const auto& [name, value] : gains) {
     const int i = control::paramIndex(info, name);
     if (i >= 0) p.v[static_cast<std::size_t>(i)] = value;
   }
   return p;
+}
+
+control::ParamValues Simulation::paramsFor(
+    const control::StrategyInfo& info,
+    const std::map<std::string, control::GainValue>& gains) const {
+  return startParams(sc_, model_.nj, joint_inertia_, info, gains);
 }
 
 std::unique_ptr<control::Strategy> Simulation::makeStrategy(const control::StrategyInfo& info,

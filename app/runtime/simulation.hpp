@@ -66,6 +66,14 @@ struct SessionRecord {
   long first_cycle = 0;  // cycle the record starts at (a reset starts a new one)
 };
 
+/// The values a strategy of `info` starts with in a run of `sc` on an arm of `joints` joints
+/// whose effective joint inertias at q0 are `joint_inertia`: its defaults (GainScale's inertia
+/// scale, ParamSpec::default_from's scenario key), overlaid with `gains`, which must belong to
+/// `info`. Simulation::paramsFor, and the Python module's view of a scenario's gains.
+control::ParamValues startParams(const Scenario& sc, int joints, const control::VecJ& joint_inertia,
+                                 const control::StrategyInfo& info,
+                                 const std::map<std::string, control::GainValue>& gains);
+
 class Simulation {
  public:
   struct Options {
