@@ -117,14 +117,19 @@ bool makeOutputDir(const std::string& dir, std::string& err) {
 
 bool writeRunOutputs(const Simulation& sim, const std::string& dir, std::string& err, bool live,
                      const SessionSummary* session) {
+  return writeRunOutputs(summaryJson(sim, session), sim.log(), sim.joints(), dir, err, live);
+}
+
+bool writeRunOutputs(const std::string& summary_json, const RunLog& run_log, int joints,
+                     const std::string& dir, std::string& err, bool live) {
   if (!makeOutputDir(dir, err)) return false;
   const std::string summary_path = dir + "/summary.json", log_path = dir + "/log.csv";
   AtomicFile summary, log;
   if (!summary.open(summary_path, err)) return false;
-  summary.write(summaryJson(sim, session));
+  summary.write(summary_json);
   if (!summary.finish(err)) return false;
   if (!log.open(log_path, err)) return false;
-  writeLogRows(log, sim.log(), sim.joints(), live);
+  writeLogRows(log, run_log, joints, live);
   if (!log.finish(err)) return false;
   stop_signals::testPause("write");
   if (!log.commit(err)) return false;

@@ -32,6 +32,11 @@ std::string summaryJson(const Simulation& sim, const SessionSummary* session = n
 bool writeRunOutputs(const Simulation& sim, const std::string& dir, std::string& err,
                      bool live = false, const SessionSummary* session = nullptr);
 
+/// The same from a run's summary.json text and its log, once the simulation is gone (the Python
+/// module's Run.write).
+bool writeRunOutputs(const std::string& summary_json, const RunLog& log, int joints,
+                     const std::string& dir, std::string& err, bool live = false);
+
 /// Checks, before a run and without creating anything, that `dir` can hold the outputs: it is a
 /// folder the process may write in, or it can be created (its nearest existing ancestor is such a
 /// folder), and neither log.csv nor summary.json in it is a folder. False with `err`

@@ -58,6 +58,16 @@ class RunLog {
   /// Bytes one row takes in the ring.
   static constexpr std::size_t kRowBytes = kWords * 8;
 
+  RunLog() = default;
+  /// Takes over a log no thread appends to any more (a finished run's: Simulation::takeLog).
+  RunLog(RunLog&& o) noexcept
+      : controller_names(std::move(o.controller_names)),
+        words_(std::move(o.words_)),
+        cap_(std::exchange(o.cap_, 0)),
+        written_(o.written_.exchange(0, std::memory_order_relaxed)),
+        recording_(o.recording_.load(std::memory_order_relaxed)) {}
+  RunLog& operator=(RunLog&&) = delete;
+
   /// Allocates the ring for `rows` rows (before the run; not concurrently with append).
   /// The ring is an anonymous mapping populated up front (MAP_POPULATE): zeroed, resident before
   /// the first cycle so the control thread takes no page fault, and about ten times faster to

@@ -174,6 +174,9 @@ class Simulation {
   const control::ControlStack& stack() const { return stack_; }
   const RunLog& log() const { return log_; }
   RunLog& log() { return log_; }
+  /// After the run: hands the log over whole, leaving this simulation's empty (the Python module
+  /// keeps a finished run's log and frees its world).
+  RunLog takeLog() noexcept { return std::move(log_); }
   RunStats& stats() { return stats_; }
   const RunStats& stats() const { return stats_; }
   const control::Iso3& worldToTask() const { return world_to_task_; }
