@@ -16,6 +16,7 @@ set(FORCELAB_SANITIZE "" CACHE STRING "Sanitizers to build with: address;undefin
 option(FORCELAB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(FORCELAB_BUILD_UI "Build the SDL2/ImGui/OSMesa front end" ON)
 option(FORCELAB_BUILD_BENCH "Build forcelab_bench" ON)
+option(FORCELAB_BUILD_PYTHON "Build the Python module forcelab (pybind11, Debian's python3)" ON)
 
 # -Wno-missing-field-initializers: the gains tables use C++20 designated initializers and leave
 # the fields with default member initializers out on purpose (GCC 12 warns about those anyway).
@@ -30,6 +31,16 @@ if(FORCELAB_SANITIZE)
   string(REPLACE ";" "," _san "${FORCELAB_SANITIZE}")
   add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${_san})
+endif()
+
+if(FORCELAB_BUILD_PYTHON)
+  # The Python module (app/python) links the program's own static libraries into a shared object:
+  # they are compiled as position-independent code for it. GCC: without semantic interposition, so
+  # a library's calls to its own functions inline as they do without -fPIC.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-fno-semantic-interposition)
+  endif()
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -51,3 +51,8 @@ target_compile_definitions(forcelab_app_output PRIVATE FORCELAB_ASSET_DIR="${FOR
 
 add_executable(forcelab main.cpp)
 target_link_libraries(forcelab PRIVATE forcelab_app_core)
+
+# The Python module forcelab: another front end, beside front/ (app/python/CMakeLists.txt).
+if(FORCELAB_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
