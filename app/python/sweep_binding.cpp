@@ -84,7 +84,9 @@ py::list sweep(const std::string& spec_path, const std::vector<std::string>& set
   app::sweep::RunOptions ro;
   ro.jobs = jobs;
   ro.cancel = &cancel;
-  ro.progress_period_s = progress_period;
+  // The runner's own loop wakes at this period to look at the stop flags (and report): short, so
+  // Ctrl-C stops a sweep within about a cycle of kPollS; Python's callback keeps its own period.
+  ro.progress_period_s = kPollS;
   ro.progress = [&](const app::sweep::Progress& p) {
     std::lock_guard<std::mutex> lock(mu);
     latest = p;
@@ -92,13 +94,18 @@ py::list sweep(const std::string& spec_path, const std::vector<std::string>& set
   std::vector<app::sweep::PointResult> results;
   std::string err;
   bool complete = false;
+  double reported_s = -1;
   auto tick = [&] {
     std::optional<app::sweep::Progress> p;
     {
       std::lock_guard<std::mutex> lock(mu);
       p.swap(latest);
     }
-    if (p && !progress.is_none()) progress(progressDict(*p));
+    if (!p || progress.is_none()) return;
+    const bool last = p->done == p->total;
+    if (!last && reported_s >= 0 && p->elapsed_s - reported_s < progress_period) return;
+    reported_s = p->elapsed_s;
+    progress(progressDict(*p));
   };
   runInterruptible([&] { complete = runner.runAll(ro, results, err); }, cancel, tick);
   if (!complete) {

@@ -147,5 +147,9 @@ def test_the_models_errors():
         m.fk(q, frame=6)
     with pytest.raises(ValueError, match="frame: found 'flange'"):
         m.fk(q, frame="flange")
-    with pytest.raises(TypeError):
-        m.fk("not numbers")
+    with pytest.raises(ValueError, match="could not convert string to float"):
+        m.fk("not numbers")  # numpy's own message for what it cannot read as float64
+    with pytest.raises(TypeError, match="missing required argument 'qdd'"):
+        m.rnea(q, q)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'g'"):
+        m.rnea(q, q, q, g=False)
