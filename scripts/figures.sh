@@ -5,10 +5,12 @@
 #   docs/sweep_integral_kfi_kv.png                 assets/sweeps/integral_kfi_kv.yaml
 #   docs/sweep_impact_kfp_stiffness.png            assets/sweeps/impact_kfp_stiffness.yaml
 #   docs/sweep_proportional_kfp_torque_scale.png   assets/sweeps/proportional_kfp_torque_scale.yaml
+#   docs/python_press.png                          app/python/examples/press.py (the module)
 # The runs go to out/figures (results.csv, logs, the sweeps' timings); each sweep prints its time.
 #
-#   scripts/figures.sh [BUILD_DIR] [NAME...]   (default: build, every figure; NAME: compare or a
-#                                               sweep's name, e.g. integral_kfi_kv)
+#   scripts/figures.sh [BUILD_DIR] [NAME...]   (default: build, every figure; NAME: compare,
+#                                               replay, python or a sweep's name, e.g.
+#                                               integral_kfi_kv)
 # JOBS sets the sweeps' --jobs (default 2). Needs BUILD_DIR/bin/forcelab (the Release build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,7 +22,7 @@ JOBS=${JOBS:-2}
 out=out/figures
 names=("$@")
 [ ${#names[@]} -gt 0 ] || names=(compare replay integral_kfi_kv impact_kfp_stiffness
-  proportional_kfp_torque_scale)
+  proportional_kfp_torque_scale python)
 mkdir -p "$out" docs
 
 for name in "${names[@]}"; do
@@ -33,6 +35,10 @@ for name in "${names[@]}"; do
     "$forcelab" compare "$out/integral" "$out/proportional" "$out/impact" --out "$out/compare"
     cp "$out/compare/compare.png" docs/compare_presses.png
     echo "figures: docs/compare_presses.png"
+  elif [ "$name" = python ]; then
+    # The README's Python example, on Debian's python3 with the module this build made.
+    PYTHONPATH="$build/python" /usr/bin/python3 app/python/examples/press.py docs/python_press.png
+    echo "figures: docs/python_press.png"
   elif [ "$name" = replay ]; then
     # The same hands on the same table: the shipped session (integral control, recorded in the
     # desktop app) replayed headless with its own strategy and with two others.
