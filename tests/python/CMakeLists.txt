@@ -27,7 +27,10 @@ if(FORCELAB_SANITIZE MATCHES "address")
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                     OUTPUT_VARIABLE _asan_rt OUTPUT_STRIP_TRAILING_WHITESPACE)
   endif()
-  list(APPEND _env LD_PRELOAD=${_asan_rt} PYTHONMALLOC=malloc FORCELAB_SANITIZED=1)
+  # No leak check for the interpreter: Python does not free its own memory at exit (13 KiB in 6
+  # blocks for `python3 -c 'print(1)'`); the C++ tests check forcelab's leaks.
+  list(APPEND _env LD_PRELOAD=${_asan_rt} PYTHONMALLOC=malloc FORCELAB_SANITIZED=1
+       ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
 elseif(FORCELAB_SANITIZE)
   list(APPEND _env FORCELAB_SANITIZED=1)
 endif()

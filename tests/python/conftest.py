@@ -21,9 +21,16 @@ SANITIZED = os.environ.get("FORCELAB_SANITIZED", "") not in ("", "0")
 SCENARIOS = SOURCE / "assets" / "scenarios"
 
 
+def program_env() -> dict[str, str]:
+    """The environment for this build's programs: without the ASan runtime preloaded for the
+    interpreter under the sanitizers (an instrumented program carries its own)."""
+    return {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
+
+
 def cli(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
     """Runs the real program (the CLI side of a comparison)."""
-    p = subprocess.run([str(BIN), *args], capture_output=True, text=True, timeout=600)
+    p = subprocess.run([str(BIN), *args], capture_output=True, text=True, timeout=600,
+                       env=program_env())
     if check and p.returncode not in (0, 3):
         raise AssertionError(f"forcelab {' '.join(args)}: exit {p.returncode}: {p.stderr}")
     return p

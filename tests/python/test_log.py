@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import forcelab
-from conftest import SCENARIOS, cli, read_csv
+from conftest import SANITIZED, SCENARIOS, cli, read_csv
 
 
 def to_chars(x: float, kind: type) -> str:
@@ -57,6 +57,8 @@ CASES = [
     ("panda/impact.yaml", {}),
     ("default.yaml", {"seed": 7, "controller.type": "pi", "surface.stiffness": 3e4}),
 ]
+if SANITIZED:
+    CASES = CASES[:3]  # the fourth runs the same code as the first, at the sanitizers' cost
 
 
 @pytest.mark.parametrize("name,overrides", CASES)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import forcelab
-from conftest import BUILD, SOURCE
+from conftest import BUILD, SOURCE, program_env
 
 VALUES = Path(os.environ.get("FORCELAB_MODEL_VALUES", BUILD / "bin" / "forcelab_model_values"))
 ARMS = ["ddarm2.urdf", "panda.urdf"]
@@ -28,7 +28,8 @@ def poses(n: int, k: int = 4):
 
 def cpp_values(urdf: Path, q, qd, qdd, v) -> dict:
     args = [repr(float(x)) for x in (*q, *qd, *qdd, *v)]
-    p = subprocess.run([str(VALUES), str(urdf), *args], capture_output=True, text=True, check=True)
+    p = subprocess.run([str(VALUES), str(urdf), *args], capture_output=True, text=True, check=True,
+                       env=program_env())
     return {k: np.array(a) for k, a in json.loads(p.stdout).items()}
 
 

@@ -10,7 +10,7 @@ import time
 import pytest
 
 import forcelab
-from conftest import SCENARIOS
+from conftest import SANITIZED, SCENARIOS
 
 cores = len(os.sched_getaffinity(0))
 
@@ -38,6 +38,7 @@ def in_threads(sc, n=2) -> list[tuple[float, float]]:
 
 
 @pytest.mark.skipif(cores < 2, reason="needs two cores")
+@pytest.mark.skipif(SANITIZED, reason="wall times under the sanitizers measure the sanitizers")
 def test_two_threads_beat_two_runs_in_a_row():
     sc = scenario()
 
