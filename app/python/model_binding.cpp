@@ -275,13 +275,16 @@ PyObject* fkCall(PyObject* o, PyObject* const* args, Py_ssize_t n, PyObject* kw)
     return self(o).fk(a[0], a[1] != nullptr ? a[1] : tool);
   });
 }
-PyObject* jacobianCall(PyObject* o, PyObject* const* args, Py_ssize_t n, PyObject* kw) {
+/// A call of one argument, q.
+template <py::object (Model::*F)(py::handle), const char* Name>
+PyObject* qCall(PyObject* o, PyObject* const* args, Py_ssize_t n, PyObject* kw) {
   return guarded([&] {
     std::array<PyObject*, 1> a{};
-    parse("jacobian", std::array<const char*, 1>{"q"}, 1, args, n, kw, a);
-    return self(o).jacobian(a[0]);
+    parse(Name, std::array<const char*, 1>{"q"}, 1, args, n, kw, a);
+    return (self(o).*F)(a[0]);
   });
 }
+constexpr char kJacobian[] = "jacobian", kGravity[] = "gravity", kMassMatrix[] = "mass_matrix";
 PyObject* rneaCall(PyObject* o, PyObject* const* args, Py_ssize_t n, PyObject* kw) {
   return guarded([&] {
     std::array<PyObject*, 4> a{};
@@ -289,20 +292,6 @@ PyObject* rneaCall(PyObject* o, PyObject* const* args, Py_ssize_t n, PyObject* k
     const int g = a[3] != nullptr ? PyObject_IsTrue(a[3]) : 1;
     if (g < 0) throw py::error_already_set();
     return self(o).rnea(a[0], a[1], a[2], g != 0);
-  });
-}
-PyObject* gravityCall(PyObject* o, PyObject* const* args, Py_ssize_t n, PyObject* kw) {
-  return guarded([&] {
-    std::array<PyObject*, 1> a{};
-    parse("gravity", std::array<const char*, 1>{"q"}, 1, args, n, kw, a);
-    return self(o).gravity(a[0]);
-  });
-}
-PyObject* massMatrixCall(PyObject* o, PyObject* const* args, Py_ssize_t n, PyObject* kw) {
-  return guarded([&] {
-    std::array<PyObject*, 1> a{};
-    parse("mass_matrix", std::array<const char*, 1>{"q"}, 1, args, n, kw, a);
-    return self(o).massMatrix(a[0]);
   });
 }
 PyObject* taskInverseCall(PyObject* o, PyObject* const* args, Py_ssize_t n, PyObject* kw) {
@@ -328,7 +317,7 @@ PyMethodDef g_methods[] = {
      "Forward kinematics: world <- frame at joint angles q (rad, shape (joints,)), a 4 x 4\n"
      "homogeneous transform. frame: \"tool\" (the tool point), \"sensor\" (the force sensor's\n"
      "frame) or a link index 0..joints-1 (the frame of the link moved by that joint)."},
-    {"jacobian", asCFunction<&jacobianCall>(), METH_FASTCALL | METH_KEYWORDS,
+    {"jacobian", asCFunction<&qCall<&Model::jacobian, kJacobian>>(), METH_FASTCALL | METH_KEYWORDS,
      "jacobian($self, /, q)\n--\n\n"
      "The tool point's geometric Jacobian in the world frame, shape (6, joints):\n"
      "[v_tool; omega] = J @ qd (the paper's fkj, eq. 19)."},
@@ -336,10 +325,11 @@ PyMethodDef g_methods[] = {
      "rnea($self, /, q, qd, qdd, gravity=True)\n--\n\n"
      "Inverse dynamics by recursive Newton-Euler (eq. 13): the joint torques (N m, shape\n"
      "(joints,)) tau = D(q) qdd + h(q, qd) + g(q); without g(q) when gravity is False."},
-    {"gravity", asCFunction<&gravityCall>(), METH_FASTCALL | METH_KEYWORDS,
+    {"gravity", asCFunction<&qCall<&Model::gravity, kGravity>>(), METH_FASTCALL | METH_KEYWORDS,
      "gravity($self, /, q)\n--\n\n"
      "Gravity torques g(q) (N m, shape (joints,)): what holds the arm still (gravcomp, eq. 9)."},
-    {"mass_matrix", asCFunction<&massMatrixCall>(), METH_FASTCALL | METH_KEYWORDS,
+    {"mass_matrix", asCFunction<&qCall<&Model::massMatrix, kMassMatrix>>(),
+     METH_FASTCALL | METH_KEYWORDS,
      "mass_matrix($self, /, q)\n--\n\n"
      "The joint-space inertia D(q) (kg m^2, shape (joints, joints), symmetric positive\n"
      "definite)."},
