@@ -10,7 +10,7 @@ PACKAGES=(
   liburdfdom-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0
-  python3-dev pybind11-dev python3-numpy python3-pytest python3-pandas python3-matplotlib
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-pandas python3-matplotlib mypy
   munge slurmctld slurmd slurm-client
 )
 missing=()

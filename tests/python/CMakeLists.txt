@@ -54,3 +54,18 @@ foreach(_serial threads interrupt)
     set_tests_properties(Python.${_serial} PROPERTIES RUN_SERIAL TRUE)
   endif()
 endforeach()
+
+# The package's annotations and stubs against what a user writes (mypy, Debian's package): a
+# static check, so it needs no sanitizer runtime.
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import mypy"
+                RESULT_VARIABLE _no_mypy OUTPUT_QUIET ERROR_QUIET)
+if(_no_mypy)
+  message(WARNING "mypy is missing: Python.typing is not registered (scripts/setup.sh installs it)")
+else()
+  add_test(NAME Python.typing
+           COMMAND ${Python3_EXECUTABLE} -m mypy --strict
+                   --cache-dir ${CMAKE_CURRENT_BINARY_DIR}/mypy-cache
+                   ${CMAKE_CURRENT_SOURCE_DIR}/typing_usage.py ${FORCELAB_PYTHON_DIR}/forcelab)
+  set_tests_properties(Python.typing PROPERTIES ENVIRONMENT "MYPYPATH=${FORCELAB_PYTHON_DIR}"
+                       LABELS python)
+endif()

@@ -211,7 +211,7 @@ class Scenario:
     rule applies, README "Scenario files"). ``with_()`` makes a modified copy.
     """
 
-    def __init__(self, handle: Any) -> None:
+    def __init__(self, handle: _core.ScenarioHandle) -> None:
         self._handle = handle
         self._values: dict[str, Any] = handle.values()
 
@@ -329,7 +329,7 @@ class Run:
     (``metrics["z"]["overshoot"]``; None where a metric has no value).
     """
 
-    def __init__(self, data: Any, scenario: Scenario) -> None:
+    def __init__(self, data: _core.RunData, scenario: Scenario) -> None:
         self._data = data
         self.scenario: Scenario = scenario
         """The scenario that ran (with its overrides)."""
@@ -337,17 +337,20 @@ class Run:
     @cached_property
     def log(self) -> dict[str, Any]:
         """Every log.csv column by name, in log.csv's order (see the class docstring)."""
-        return self._data.columns()
+        columns: dict[str, Any] = self._data.columns()
+        return columns
 
     @cached_property
     def summary(self) -> dict[str, Any]:
         """summary.json's dict (the run's wall time is this run's)."""
-        return json.loads(self._data.summary_json)
+        summary: dict[str, Any] = json.loads(self._data.summary_json)
+        return summary
 
     @cached_property
     def metrics(self) -> dict[str, Any]:
         """The metrics module's numbers: compare.json's entry for this run."""
-        return json.loads(self._data.metrics_json)["run"]
+        metrics: dict[str, Any] = json.loads(self._data.metrics_json)["run"]
+        return metrics
 
     # Later (issue 16): ``expectations``, the scenario's expect: checks and their results, read
     # from summary.json's list as one more cached_property here.
@@ -367,7 +370,7 @@ class Run:
 
         The DataFrame holds its own copy of the numbers (pandas copies columns into its blocks).
         """
-        import pandas  # noqa: PLC0415 - optional dependency
+        import pandas  # type: ignore[import]  # optional (python3-pandas), without type stubs
 
         return pandas.DataFrame(self.log)
 
