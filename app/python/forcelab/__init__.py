@@ -431,6 +431,10 @@ def sweep(
     return _core.sweep(os.fspath(spec), _sets(set), jobs, progress, progress_period)
 
 
+# Later (issue 16): ``test(paths, jobs=N)``, the scenarios' expect: checks run on the sweep
+# runner's workers as ``forcelab test`` runs them, here beside ``sweep``.
+
+
 # ---- strategies ----
 
 
