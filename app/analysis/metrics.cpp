@@ -18,9 +18,12 @@ void RunSignals::reserve(std::size_t n) {
   }
   shybrid.reserve(n);
   contact.reserve(n);
-  if (all_signals)
-    for (auto* g : {&filt, &fdot, &xvel, &pos})
+  event.reserve(n);
+  if (all_signals) {
+    for (auto* g : {&filt, &fdot, &xvel, &pos, &refp})
       for (auto& v : *g) v.reserve(n);
+    for (auto& v : tau) v.reserve(n);
+  }
 }
 
 void RunSignals::push(const LogRow& r, std::string_view controller, std::string_view safety_name) {
@@ -34,30 +37,38 @@ void RunSignals::push(const LogRow& r, std::string_view controller, std::string_
       fdot[i].push_back(r.sig.fdot[i]);
       xvel[i].push_back(r.sig.mez_xvel[i]);
       pos[i].push_back(r.sig.mez_p[i]);
+      refp[i].push_back(r.ref_p[i]);
     }
   }
+  if (all_signals)
+    for (std::size_t j = 0; j < tau.size(); ++j) tau[j].push_back(r.tau[j]);
   shybrid.push_back(r.sig.shybrid.bits);
   contact.push_back(r.contact ? 1 : 0);
+  event.push_back(r.event);
   if (!safety_name.empty() && !safety) {
     safety = std::string(safety_name);
     safety_t = r.t;
   }
+  const bool stopped = !safety_name.empty();
+  if (stopped && !prev_stopped_) stops.push_back({t.size() - 1, std::string(safety_name)});
+  prev_stopped_ = stopped;
   if (!controller.empty() &&
       std::find(controllers.begin(), controllers.end(), controller) == controllers.end())
     controllers.emplace_back(controller);
 }
 
-RunSignals signalsOf(const RunLog& log, std::size_t max_rows, bool all_signals, double t_end) {
+namespace {
+
+RunSignals copyRows(const RunLog& log, std::uint64_t first, std::uint64_t last, bool all_signals,
+                    double t_end, double t_shift) {
   RunSignals s;
   s.all_signals = all_signals;
-  const std::uint64_t w = log.written();
-  std::uint64_t first = log.first();
-  if (w - first > max_rows) first = w - max_rows;
-  s.reserve(static_cast<std::size_t>(w - first));
+  s.reserve(static_cast<std::size_t>(last > first ? last - first : 0));
   LogRow r;
-  for (std::uint64_t i = first; i < w; ++i) {
+  for (std::uint64_t i = first; i < last; ++i) {
     if (!log.read(i, r)) continue;
     if (r.t > t_end) break;
+    r.t -= t_shift;
     const std::string_view c = r.controller < log.controller_names.size()
                                    ? std::string_view(log.controller_names[r.controller])
                                    : std::string_view();
@@ -67,6 +78,22 @@ RunSignals signalsOf(const RunLog& log, std::size_t max_rows, bool all_signals, 
     s.push(r, c, safety);
   }
   return s;
+}
+
+}  // namespace
+
+RunSignals signalsOf(const RunLog& log, std::size_t max_rows, bool all_signals, double t_end) {
+  const std::uint64_t w = log.written();
+  std::uint64_t first = log.first();
+  if (w - first > max_rows) first = w - max_rows;
+  return copyRows(log, first, w, all_signals, t_end, 0.0);
+}
+
+RunSignals signalsBetween(const RunLog& log, std::uint64_t from, std::uint64_t to, bool all_signals,
+                          double t_shift) {
+  const std::uint64_t w = log.written();
+  return copyRows(log, std::max(from, log.first()), std::min(to, w), all_signals,
+                  std::numeric_limits<double>::infinity(), t_shift);
 }
 
 const AxisMetrics* RunMetrics::axis(int i) const {
@@ -175,6 +202,8 @@ std::string_view outcomeName(Outcome o) {
       return "contact_lost";
     case Outcome::kSafetyStop:
       return "safety_stop";
+    case Outcome::kFailedExpectation:
+      return "failed_expectation";
     case Outcome::kInvalid:
       return "invalid";
   }

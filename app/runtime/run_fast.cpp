@@ -6,7 +6,8 @@
 
 namespace forcelab::app {
 
-bool runFast(Simulation& sim, const std::atomic<bool>* cancel) noexcept {
+bool runFast(Simulation& sim, const std::atomic<bool>* cancel,
+             const std::function<void()>& every256) {
   using Clock = std::chrono::steady_clock;
   auto stopped = [cancel] {
     return stop_signals::requested() ||
@@ -16,6 +17,7 @@ bool runFast(Simulation& sim, const std::atomic<bool>* cancel) noexcept {
     const auto t0 = Clock::now();
     sim.cycle();
     sim.recordCycleTime(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    if (every256 && (sim.cycleIndex() & 255) == 0) every256();
   }
   return sim.finished();
 }

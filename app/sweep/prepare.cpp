@@ -57,9 +57,21 @@ std::optional<Prepared> prepareSweep(const std::string& spec_path, std::vector<O
   p.base_text = std::move(*base_text);
   ParseOptions po;
   po.overrides = p.spec.fixed;
+  // The points read their expectations only when the sweep classifies by them (Runner::run).
+  if (!p.spec.by_expectations) po.overrides.push_back(dropExpectations());
   const std::optional<Scenario> base =
       parseScenarioText(p.base_text, p.spec.scenario_path, asset_dir, err, po);
   if (!base) return std::nullopt;
+  if (p.spec.by_expectations && base->expect.empty()) {
+    err = ConfigError{};
+    err.file = p.spec.file;
+    err.line = p.spec.classify_line;
+    err.key = "classify";
+    err.message = "found expectations, but the base scenario " + p.spec.scenario_path +
+                  " has no expect: block; allowed metrics, or a base scenario with expectations";
+    return std::nullopt;
+  }
+  p.spec.expectations = base->expect.size();
   for (int a = 0; a < control::kAxes; ++a)
     if (base->hybrid.force_axes[static_cast<std::size_t>(a)]) p.metric_axes.push_back(a);
   if (std::optional<ConfigError> e = axisWithoutValidValue(p, po, asset_dir)) {
