@@ -22,6 +22,7 @@
 #include "app/output/atomic_file.hpp"
 #include "app/output/run_outputs.hpp"
 #include "app/runtime/rt.hpp"
+#include "app/runtime/run_fast.hpp"
 #include "app/runtime/simulation.hpp"
 #include "app/sweep/pool.hpp"
 
@@ -106,16 +107,7 @@ bool matches(const std::string& glob, const std::string& path) {
          ::fnmatch(glob.c_str(), fs::path(path).filename().c_str(), 0) == 0;
 }
 
-struct Result {
-  std::string path;
-  bool ran = false;  // finished (an interrupted run is not reported)
-  bool pass = false;
-  double wall_s = 0;
-  std::string message;                // a failure's first line ("" when it passed)
-  std::vector<std::string> failures;  // every failed expectation (or the load error, the stop)
-  std::string summary_line;           // the headless run's stdout line
-  std::string kept;                   // the folder its outputs went to
-};
+using Result = TestResult;
 
 std::string xmlEscape(const std::string& s) {
   std::string out;
@@ -248,65 +240,62 @@ struct Printer {
   }
 };
 
-struct Suite {
-  ParseOptions parse;
-  std::string out;
-  bool keep_logs = false;
-
-  Result run(const std::string& path) const {
-    Result r;
-    r.path = path;
-    const auto t0 = Clock::now();
-    auto finish = [&] {
-      r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-      r.message = r.failures.empty() ? "" : r.failures.front();
-      r.pass = r.ran && r.failures.empty();
-      return r;
-    };
-    ScenarioError se;
-    const std::optional<Scenario> sc = parseScenario(path, FORCELAB_ASSET_DIR, se, parse);
-    if (!sc) {
-      r.ran = true;
-      r.failures.push_back(se.str());
-      return finish();
-    }
-    std::string err;
-    std::unique_ptr<Simulation> sim = Simulation::create(*sc, err);
-    if (!sim) {
-      r.ran = true;
-      r.failures.push_back(oneLine(err));
-      return finish();
-    }
-    if (stop_signals::requested()) return finish();
-    const auto w0 = Clock::now();
-    runFast(*sim, false);
-    sim->stats().wall_s = std::chrono::duration<double>(Clock::now() - w0).count();
-    if (!sim->finished()) return finish();  // interrupted: not a result
+/// One scenario of a suite run and judged (runTestSuite's job).
+Result runOne(const std::string& path, const TestOptions& o) {
+  Result r;
+  r.path = path;
+  const auto t0 = Clock::now();
+  auto finish = [&] {
+    r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    r.message = r.failures.empty() ? "" : r.failures.front();
+    r.pass = r.ran && r.failures.empty();
+    return r;
+  };
+  ScenarioError se;
+  const std::optional<Scenario> sc = parseScenario(
+      path, o.asset_dir.empty() ? std::string(FORCELAB_ASSET_DIR) : o.asset_dir, se, o.parse);
+  if (!sc) {
     r.ran = true;
-    const analysis::Judgement v = analysis::judgeRun(*sim);
-    for (const ExpectResult& e : v.results) {
-      if (e.state != ExpectState::kFail) continue;
-      r.failures.push_back("line " + std::to_string(e.line) + ": " + e.text + "; measured " +
-                           e.measured_text + (e.why.empty() ? "" : " (" + e.why + ")"));
-    }
-    if (sim->stats().safety && !v.stop_expected)
-      r.failures.insert(r.failures.begin(),
-                        "a safety stop the scenario does not expect: " +
-                            std::string(control::safetyReasonName(*sim->stats().safety)) +
-                            " at t = " + fmt("%.3f", sim->stats().safety_t) + " s");
-    const bool keep = !out.empty() && (keep_logs || !r.failures.empty());
-    const std::string dir = keep ? keptDir(out, path) : std::string("DIR");
-    r.summary_line = runSummaryLine(*sim, dir, analysis::expectSummary(v.results));
-    if (keep) {
-      const ExpectReport report{&v.results, v.wall_s};
-      if (!writeRunOutputs(*sim, dir, err, false, nullptr, report))
-        r.failures.push_back("cannot keep its outputs: " + oneLine(err));
-      else
-        r.kept = dir;
-    }
+    r.failures.push_back(se.str());
     return finish();
   }
-};
+  std::string err;
+  std::unique_ptr<Simulation> sim = Simulation::create(*sc, err);
+  if (!sim) {
+    r.ran = true;
+    r.failures.push_back(oneLine(err));
+    return finish();
+  }
+  if (stop_signals::requested() || (o.cancel != nullptr && o.cancel->load())) return finish();
+  const auto w0 = Clock::now();
+  app::runFast(*sim, o.cancel);
+  sim->stats().wall_s = std::chrono::duration<double>(Clock::now() - w0).count();
+  if (!sim->finished()) return finish();  // interrupted: not a result
+  r.ran = true;
+  analysis::Judgement v = analysis::judgeRun(*sim);
+  for (const ExpectResult& e : v.results) {
+    if (e.state != ExpectState::kFail) continue;
+    r.failures.push_back("line " + std::to_string(e.line) + ": " + e.text + "; measured " +
+                         e.measured_text + (e.why.empty() ? "" : " (" + e.why + ")"));
+  }
+  if (sim->stats().safety && !v.stop_expected)
+    r.failures.insert(r.failures.begin(),
+                      "a safety stop the scenario does not expect: " +
+                          std::string(control::safetyReasonName(*sim->stats().safety)) +
+                          " at t = " + fmt("%.3f", sim->stats().safety_t) + " s");
+  const bool keep = !o.out.empty() && (o.keep_logs || !r.failures.empty());
+  const std::string dir = keep ? keptDir(o.out, path) : std::string("DIR");
+  r.summary_line = runSummaryLine(*sim, dir, analysis::expectSummary(v.results));
+  if (keep) {
+    const ExpectReport report{&v.results, v.wall_s};
+    if (!writeRunOutputs(*sim, dir, err, false, nullptr, report))
+      r.failures.push_back("cannot keep its outputs: " + oneLine(err));
+    else
+      r.kept = dir;
+  }
+  r.expectations = std::move(v.results);
+  return finish();
+}
 
 }  // namespace
 
@@ -359,6 +348,20 @@ bool collectTestFiles(const std::vector<std::string>& paths, const std::string& 
     for (const fs::path& f : files) consider(f);
   }
   return true;
+}
+
+bool runTestSuite(const std::vector<std::string>& files, int jobs, const TestOptions& o,
+                  std::vector<TestResult>& results,
+                  const std::function<void(const TestResult&)>& on_result,
+                  const std::function<void(const sweep::PoolStatus&)>& tick, double period_s) {
+  results.assign(files.size(), TestResult{});
+  auto job = [&](std::size_t k) {
+    Result r = runOne(files[k], o);
+    if (r.ran && on_result) on_result(r);
+    results[k] = std::move(r);
+    return o.cancel == nullptr || !o.cancel->load();  // a stop signal: the pool stops by itself
+  };
+  return sweep::runPool(files.size(), jobs, job, tick, period_s);
 }
 
 int runTest(int argc, char** argv) {
@@ -444,31 +447,28 @@ int runTest(int argc, char** argv) {
   if (files.tests.empty())
     return usage("found no scenario with expectations under the paths given");
 
-  Suite suite{parse, out, keep_logs};
-  std::vector<Result> results(files.tests.size());
+  TestOptions options;
+  options.parse = parse;
+  options.out = out;
+  options.keep_logs = keep_logs;
+  std::vector<Result> results;
   Printer printer;
   printer.total = files.tests.size();
-  auto job = [&](std::size_t k) {
-    Result r = suite.run(files.tests[k]);
-    if (r.ran) {
-      {
-        std::lock_guard<std::mutex> lock(printer.mu);
-        ++printer.done;
-        (r.pass ? printer.passed : printer.failed) += 1;
-      }
-      std::string line =
-          std::string(r.pass ? "PASS" : "FAIL") + "  " + fmt("%6.2f", r.wall_s) + " s  " + r.path;
-      if (!r.pass) line += ": " + r.message;
-      if (r.failures.size() > 1)
-        line += " (and " + std::to_string(r.failures.size() - 1) + " more)";
-      if (!r.kept.empty() && !r.pass) line += "; kept in " + r.kept;
-      printer.line(line);
+  auto report = [&](const Result& r) {
+    {
+      std::lock_guard<std::mutex> lock(printer.mu);
+      ++printer.done;
+      (r.pass ? printer.passed : printer.failed) += 1;
     }
-    results[k] = std::move(r);
-    return true;
+    std::string line =
+        std::string(r.pass ? "PASS" : "FAIL") + "  " + fmt("%6.2f", r.wall_s) + " s  " + r.path;
+    if (!r.pass) line += ": " + r.message;
+    if (r.failures.size() > 1) line += " (and " + std::to_string(r.failures.size() - 1) + " more)";
+    if (!r.kept.empty() && !r.pass) line += "; kept in " + r.kept;
+    printer.line(line);
   };
   auto tick = [&](const sweep::PoolStatus& p) { printer.tick(p.running); };
-  const bool complete = sweep::runPool(files.tests.size(), jobs, job, tick, 0.25);
+  const bool complete = runTestSuite(files.tests, jobs, options, results, report, tick, 0.25);
   printer.end();
   std::size_t passed = 0, failed = 0, not_run = 0;
   for (const Result& r : results) {

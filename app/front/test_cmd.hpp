@@ -7,8 +7,14 @@
 // value measured), then the plain line "N passed, M failed". README, "Scenarios as tests".
 #pragma once
 
+#include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
+
+#include "app/config/expectations.hpp"
+#include "app/config/overrides.hpp"
+#include "app/sweep/pool.hpp"
 
 namespace forcelab::app {
 
@@ -31,5 +37,36 @@ struct TestFiles {
 /// does not exist.
 bool collectTestFiles(const std::vector<std::string>& paths, const std::string& filter,
                       TestFiles& out, std::string& err);
+
+/// How the scenarios of a suite run (forcelab test's options; the Python module's forcelab.test).
+struct TestOptions {
+  ParseOptions parse;      // --set, --keep-events: applied to every scenario
+  std::string out;         // "": keep nothing; else each failed scenario's outputs in out/PATH/
+  bool keep_logs = false;  // ... and every passed one's
+  std::string asset_dir;   // where relative arm and mesh paths are looked up ("": the build's)
+  const std::atomic<bool>* cancel = nullptr;  // a front end's own stop (the Python Ctrl-C)
+};
+
+/// One scenario run as a test and judged by its expectations.
+struct TestResult {
+  std::string path;
+  bool ran = false;  // finished (an interrupted run is not reported)
+  bool pass = false;
+  double wall_s = 0;
+  std::string message;                     // a failure's first line ("" when it passed)
+  std::vector<std::string> failures;       // every failed expectation (or the load error, the stop)
+  std::string summary_line;                // the headless run's stdout line
+  std::string kept;                        // the folder its outputs went to
+  std::vector<ExpectResult> expectations;  // each expectation judged, in the file's order
+};
+
+/// Runs `files` on the sweep runner's workers (sweep::runPool: `jobs` threads, 0 every core),
+/// each as forcelab test runs it; `results` has one entry per file, in order. `on_result` is
+/// called on a worker as each scenario finishes (not for one interrupted), `tick` on the calling
+/// thread every `period_s`. True when every scenario ran (false: a stop signal or o.cancel).
+bool runTestSuite(const std::vector<std::string>& files, int jobs, const TestOptions& o,
+                  std::vector<TestResult>& results,
+                  const std::function<void(const TestResult&)>& on_result,
+                  const std::function<void(const sweep::PoolStatus&)>& tick, double period_s);
 
 }  // namespace forcelab::app

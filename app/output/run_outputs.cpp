@@ -13,6 +13,34 @@
 
 namespace forcelab::app {
 
+namespace {
+
+/// summary.json's `expectations`: each check with its line, text, state, pass and measured value.
+nlohmann::ordered_json expectationList(const std::vector<ExpectResult>& results) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const ExpectResult& r : results) {
+    nlohmann::ordered_json e;
+    e["line"] = r.line;
+    e["text"] = r.text;
+    e["state"] = std::string(stateName(r.state));
+    e["pass"] = r.state == ExpectState::kPending
+                    ? nlohmann::ordered_json(nullptr)
+                    : nlohmann::ordered_json(r.state == ExpectState::kPass);
+    e["measured"] = r.measured && std::isfinite(*r.measured) ? nlohmann::ordered_json(*r.measured)
+                                                             : nlohmann::ordered_json(nullptr);
+    e["measured_text"] = r.measured_text;
+    if (!r.why.empty()) e["why"] = r.why;
+    list.push_back(e);
+  }
+  return list;
+}
+
+}  // namespace
+
+std::string expectationsJson(const std::vector<ExpectResult>& results) {
+  return expectationList(results).dump();
+}
+
 std::string summaryJson(const Simulation& sim, const SessionSummary* session,
                         const ExpectReport& expect) {
   const RunStats& st = sim.stats();
@@ -49,23 +77,11 @@ std::string summaryJson(const Simulation& sim, const SessionSummary* session,
   j["log_rows"] = sim.log().size();
   j["interrupted"] = sim.mode() == RunMode::kScenario && !sim.finished();
   if (expect.results != nullptr) {
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    const nlohmann::ordered_json list = expectationList(*expect.results);
     int met = 0, failed = 0;
     for (const ExpectResult& r : *expect.results) {
-      nlohmann::ordered_json e;
-      e["line"] = r.line;
-      e["text"] = r.text;
-      e["state"] = std::string(stateName(r.state));
-      e["pass"] = r.state == ExpectState::kPending
-                      ? nlohmann::ordered_json(nullptr)
-                      : nlohmann::ordered_json(r.state == ExpectState::kPass);
-      e["measured"] = r.measured && std::isfinite(*r.measured) ? nlohmann::ordered_json(*r.measured)
-                                                               : nlohmann::ordered_json(nullptr);
-      e["measured_text"] = r.measured_text;
-      if (!r.why.empty()) e["why"] = r.why;
       met += r.state == ExpectState::kPass;
       failed += r.state == ExpectState::kFail;
-      list.push_back(e);
     }
     j["expectations"] = list;
     j["expectations_met"] = met;

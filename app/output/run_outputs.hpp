@@ -27,6 +27,9 @@ struct ExpectReport {
   double wall_s = 0;  // s the evaluation took
 };
 
+/// summary.json's `expectations` list alone, as JSON text (forcelab.test's per-scenario results).
+std::string expectationsJson(const std::vector<ExpectResult>& results);
+
 /// summary.json's text (the contract's keys and forcelab's additions; `expectations` lists each
 /// check with its line, text, state, pass and measured value).
 std::string summaryJson(const Simulation& sim, const SessionSummary* session = nullptr,
