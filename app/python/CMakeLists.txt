@@ -34,7 +34,7 @@ endforeach()
 file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 pybind11_add_module(_forcelab MODULE NO_EXTRAS ${_src})
 target_include_directories(_forcelab PRIVATE ${FORCELAB_INCLUDE_ROOT_app})
-target_link_libraries(_forcelab PRIVATE forcelab_app_sweep forcelab_app_analysis
+target_link_libraries(_forcelab PRIVATE forcelab_app_front forcelab_app_sweep forcelab_app_analysis
                       forcelab_app_output forcelab_app_runtime forcelab_app_config)
 target_compile_definitions(_forcelab PRIVATE FORCELAB_ASSET_DIR="${FORCELAB_ASSET_DIR}"
                            FORCELAB_VERSION="${PROJECT_VERSION}")

@@ -1,8 +1,9 @@
 // The Python module's C++ part, `forcelab._forcelab` (pybind11): the pieces its files share.
 // The package around it (app/python/forcelab/__init__.py) is the user's API; this part is a thin
 // layer over the entry points the command line uses: the scenario parser and its --set overrides,
-// app::Simulation and runFast, the output writers, the metrics, the sweep runner, the arm model
-// and the strategy registry. Nothing here runs a cycle or parses a file by itself.
+// app::Simulation and runFast, the output writers, the metrics, the sweep runner, forcelab test's
+// suite, the arm model and the strategy registry. Nothing here runs a cycle or parses a file by
+// itself.
 #pragma once
 
 #include <pybind11/pybind11.h>
@@ -63,6 +64,7 @@ inline constexpr double kPollS = 0.01;
 void bindScenario(py::module_& m);
 void bindRun(py::module_& m);
 void bindSweep(py::module_& m);
+void bindTest(py::module_& m);
 void bindModel(py::module_& m);
 void bindStrategies(py::module_& m);
 

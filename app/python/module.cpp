@@ -157,6 +157,7 @@ PYBIND11_MODULE(_forcelab, m) {
   fp::bindScenario(m);
   fp::bindRun(m);
   fp::bindSweep(m);
+  fp::bindTest(m);
   fp::bindModel(m);
   fp::bindStrategies(m);
 }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "app/analysis/metrics.hpp"
+#include "app/analysis/run_judge.hpp"
 #include "app/output/log_csv.hpp"
 #include "app/output/run_outputs.hpp"
 #include "app/python/binding.hpp"
@@ -28,6 +29,7 @@ struct RunData {
   int joints = 0;
   std::string summary_json;  // summary.json's text
   std::string metrics_json;  // compare.json's text for this run (named "run")
+  bool passed = false;       // the CLI's exit status 0: expectations met, no unexpected stop
   std::vector<std::string> notices;
 };
 
@@ -43,13 +45,20 @@ std::shared_ptr<const RunData> runScenario(const ScenarioHandle& h) {
         if (!app::runFast(*sim, &cancel)) return;  // stopped: nothing is kept
         sim->stats().wall_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-        // Everything read from the simulation first: the log is taken last.
-        std::string summary = app::summaryJson(*sim);
+        // Everything read from the simulation first: the log is taken last. The expectations
+        // are judged as the headless run judges them (summary.json's `expectations`).
+        const app::analysis::Judgement verdict = app::analysis::judgeRun(*sim);
+        const bool judged = !sim->scenario().expect.empty();
+        std::string summary = app::summaryJson(
+            *sim, nullptr, app::ExpectReport{judged ? &verdict.results : nullptr, verdict.wall_s});
         std::string metrics = app::analysis::compareJson(
-            {{"run", app::analysis::computeMetrics(app::analysis::signalsOf(sim->log()))}});
+            {{"run", judged
+                         ? verdict.metrics
+                         : app::analysis::computeMetrics(app::analysis::signalsOf(sim->log()))}});
         auto d = std::make_shared<RunData>(sim->takeLog());
         d->summary_json = std::move(summary);
         d->metrics_json = std::move(metrics);
+        d->passed = !verdict.failed() && (!sim->stats().safety || verdict.stop_expected);
         d->joints = sim->joints();
         d->notices = sim->notices();
         data = std::move(d);
@@ -180,6 +189,7 @@ void bindRun(py::module_& m) {
       .def("columns", [](const std::shared_ptr<RunData>& d) { return columns(d); })
       .def_readonly("summary_json", &RunData::summary_json)
       .def_readonly("metrics_json", &RunData::metrics_json)
+      .def_readonly("passed", &RunData::passed)
       .def_readonly("notices", &RunData::notices)
       .def_property_readonly("rows", [](const RunData& d) { return d.log.size(); })
       .def_readonly("joints", &RunData::joints)

@@ -27,3 +27,5 @@ try:
 except forcelab.ScenarioError as e:
     key: str | None = e.key
     line: int | None = e.line
+suite: list[dict[str, Any]] = forcelab.test(["assets/scenarios"], jobs=2, filter="default*")
+met: bool = run.passed and all(e["pass"] for e in run.expectations)

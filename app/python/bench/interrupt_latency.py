@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""How soon Ctrl-C stops a long forcelab.run and forcelab.sweep: SIGINT raised from a timer
+"""How soon Ctrl-C stops a long forcelab.run, forcelab.sweep and forcelab.test: SIGINT raised from a timer
 thread (signal.raise_signal, as tests/python/test_interrupt.py does) at a random moment of a 60 s
 run, and the time until KeyboardInterrupt reaches the caller. README "From Python" quotes it.
 
@@ -52,6 +52,13 @@ def main() -> None:
                         "  controller.gains.Kfi: [6, 20]\nmap: {x: controller.gains.Kfi, y: duration}\n")
         report("sweep, 2 jobs",
                [1e3 * latency(lambda: forcelab.sweep(spec, jobs=2)) for _ in range(trials)])
+        suite = Path(d) / "suite"
+        suite.mkdir()
+        press = (Path(forcelab.asset_dir()) / "scenarios" / "default.yaml").read_text()
+        for k in range(4):
+            (suite / f"s{k}.yaml").write_text(press.replace("duration: 4.0", "duration: 60"))
+        report("test, 2 jobs",
+               [1e3 * latency(lambda: forcelab.test(suite, jobs=2)) for _ in range(trials)])
 
 
 if __name__ == "__main__":

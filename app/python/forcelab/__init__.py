@@ -21,7 +21,7 @@ import json
 import math
 import os
 import re
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from functools import cached_property
 from typing import Any, Union
 
@@ -38,6 +38,7 @@ __all__ = [
     "run",
     "strategies",
     "sweep",
+    "test",
     "__version__",
 ]
 
@@ -352,8 +353,21 @@ class Run:
         metrics: dict[str, Any] = json.loads(self._data.metrics_json)["run"]
         return metrics
 
-    # Later (issue 16): ``expectations``, the scenario's expect: checks and their results, read
-    # from summary.json's list as one more cached_property here.
+    @property
+    def expectations(self) -> list[dict[str, Any]]:
+        """The scenario's ``expect:`` entries judged on this run, in the file's order (summary.json's
+        ``expectations``; [] for a scenario without any): each ``line`` (in the scenario file),
+        ``text`` (the entry as written), ``state`` ("pass", "fail" or "pending"), ``pass`` (bool),
+        ``measured`` (the value measured, None where there is none), ``measured_text`` (the value
+        in words, "9.98 N") and ``why`` where the value alone does not say what failed."""
+        expectations: list[dict[str, Any]] = self.summary.get("expectations", [])
+        return expectations
+
+    @property
+    def passed(self) -> bool:
+        """Every expectation met, and no safety stop but one an expectation asks for (the CLI's
+        exit status 0; True for a scenario without expectations and without a stop)."""
+        return bool(self._data.passed)
 
     @property
     def rows(self) -> int:
@@ -431,8 +445,50 @@ def sweep(
     return _core.sweep(os.fspath(spec), _sets(set), jobs, progress, progress_period)
 
 
-# Later (issue 16): ``test(paths, jobs=N)``, the scenarios' expect: checks run on the sweep
-# runner's workers as ``forcelab test`` runs them, here beside ``sweep``.
+# ---- scenarios as tests ----
+
+
+def test(
+    paths: PathLike | Sequence[PathLike],
+    jobs: int = 0,
+    set: Overrides | None = None,
+    keep_events: bool = False,
+    filter: str | None = None,
+    out: PathLike | None = None,
+    keep_logs: bool = False,
+) -> list[dict[str, Any]]:
+    """Runs every scenario with an ``expect:`` block under ``paths`` as ``forcelab test`` does
+    (README "Scenarios as tests"): the same file walk (folders recursively, sorted; YAML files
+    without expectations skipped), the same run and judgement of each, on the sweep runner's
+    ``jobs`` worker threads (0: every core) with the GIL released.
+
+    Returns one dict per scenario, in the walk's order: ``path``, ``passed`` (bool: what
+    ``forcelab test`` prints as PASS), ``wall_s``, ``message`` (the first failure's line, None when
+    it passed), ``failures`` (every failed expectation as the CLI words it, a load error, an
+    unexpected safety stop), ``expectations`` (summary.json's list, as ``Run.expectations``),
+    ``summary_line`` (the headless run's stdout line) and ``kept`` (the folder its outputs went to,
+    or None). ``set``, ``keep_events``, ``filter`` (a shell glob on the path or the file name),
+    ``out`` and ``keep_logs`` are the CLI's ``--set``, ``--keep-events``, ``--filter``, ``--out``
+    and ``--keep-logs``. A scenario that does not load is a failed result, not an exception.
+    Raises FileNotFoundError for a path that does not exist, ValueError when no scenario with
+    expectations is found, ScenarioError for a bad override; Ctrl-C stops every worker within
+    about 10 ms with KeyboardInterrupt (no result, nothing half-written).
+    """
+    if jobs < 0:
+        raise ValueError(f"jobs: found {jobs}; allowed 0 (every core) or a number of threads")
+    if keep_logs and out is None:
+        raise ValueError("keep_logs: needs out (the folder the outputs are kept in)")
+    if isinstance(paths, (str, os.PathLike)):
+        paths = [paths]
+    results = _core.test([os.fspath(p) for p in paths], _sets(set), keep_events, jobs,
+                         filter or "", os.fspath(out) if out is not None else "", keep_logs)
+    for r in results:
+        r["expectations"] = json.loads(r.pop("expectations_json"))
+    return results
+
+
+# ``from forcelab import test`` in a user's test file must not make pytest collect it as a test.
+test.__test__ = False  # type: ignore[attr-defined]
 
 
 # ---- strategies ----

@@ -30,6 +30,7 @@ def load_scenario(path: str, sets: Sequence[str], keep_events: bool) -> Scenario
 class RunData:
     summary_json: str
     metrics_json: str
+    passed: bool
     notices: list[str]
     rows: int
     joints: int
@@ -43,6 +44,15 @@ def sweep(
     jobs: int,
     progress: Callable[[dict[str, Any]], None] | None,
     progress_period: float,
+) -> list[dict[str, Any]]: ...
+def test(
+    paths: Sequence[str],
+    sets: Sequence[str],
+    keep_events: bool,
+    jobs: int,
+    filter: str,
+    out: str,
+    keep_logs: bool,
 ) -> list[dict[str, Any]]: ...
 def strategies() -> list[dict[str, Any]]: ...
 
