@@ -28,10 +28,12 @@ def program_env() -> dict[str, str]:
 
 
 def cli(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
-    """Runs the real program (the CLI side of a comparison)."""
+    """Runs the real program (the CLI side of a comparison). Exit 3 (a safety stop) and 4 (an
+    expectation failed: a scenario's expect: block under other overrides) are finished runs with
+    their outputs written."""
     p = subprocess.run([str(BIN), *args], capture_output=True, text=True, timeout=600,
                        env=program_env())
-    if check and p.returncode not in (0, 3):
+    if check and p.returncode not in (0, 3, 4):
         raise AssertionError(f"forcelab {' '.join(args)}: exit {p.returncode}: {p.stderr}")
     return p
 

@@ -32,7 +32,7 @@ def test_install_into_a_destdir(tmp_path, prefix):
     # path, and its asset folder is its own copy.
     code = (f"import sys; sys.path.insert(0, {str(pkg.parent)!r}); import forcelab; "
             "print(forcelab.__file__); print(forcelab.asset_dir()); "
-            "print(forcelab.run('default.yaml', set={'duration': 0.2}).rows)")
+            "print(forcelab.run('default.yaml', set={'duration': 0.2, 'expect': ''}).rows)")
     out = subprocess.run(["/usr/bin/python3", "-c", code], check=True, capture_output=True,
                          text=True, env=clean, cwd=tmp_path).stdout.split()
     assert out[0] == str(pkg / "__init__.py")

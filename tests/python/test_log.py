@@ -139,7 +139,7 @@ def test_summary_and_metrics_are_the_clis(tmp_path):
     summary = json.loads((tmp_path / "a" / "summary.json").read_text())
     compare = json.loads((tmp_path / "c" / "compare.json").read_text())
     run = forcelab.run(path)
-    timing = {"wall_s", "realtime_factor", "cycle_us"}  # this run's, not the CLI's
+    timing = {"wall_s", "realtime_factor", "cycle_us", "expect_wall_s"}  # this run's, not the CLI's
     assert set(run.summary) == set(summary)
     assert {k: v for k, v in run.summary.items() if k not in timing} == {
         k: v for k, v in summary.items() if k not in timing

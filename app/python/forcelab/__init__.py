@@ -407,8 +407,11 @@ def run(
     ``keep_events`` as for ``load_scenario`` (with a Scenario: ``set`` applies after its own
     overrides; ``keep_events`` None keeps its own). The same
     scenario, overrides and seed give exactly the values of ``forcelab --headless``'s log.csv.
-    The run releases the GIL (runs in several Python threads go in parallel) and Ctrl-C stops it
-    within a few milliseconds with KeyboardInterrupt. Raises ScenarioError for invalid input.
+    The scenario's ``expect:`` block is judged on the run (``Run.expectations``); ``set={"expect":
+    ""}`` drops it, as ``--no-expect`` does (a shorter ``duration`` may need that: a window past
+    the run's end is an error). The run releases the GIL (runs in several Python threads go in
+    parallel) and Ctrl-C stops it within a few milliseconds with KeyboardInterrupt. Raises
+    ScenarioError for invalid input.
     """
     if isinstance(scenario, Scenario):
         changed = set or (keep_events is not None and keep_events != scenario.keep_events)
