@@ -44,7 +44,8 @@ def test_ctrl_c_stops_a_60_s_run():
     assert t1 - t0 < 10.0  # far from the 60 s run's end (several seconds of wall time even here)
     assert latency < BOUND_S
     # The module is usable again at once, and Ctrl-C did not become the program's stop flag.
-    assert forcelab.run(sc.with_(duration=0.2)).rows == 61
+    # (default.yaml's expectations dropped, as --no-expect: their 0.5 s window is past 0.2 s.)
+    assert forcelab.run(sc.with_(duration=0.2, expect="")).rows == 61
 
 
 @pytest.mark.skipif(SANITIZED, reason="the sweep under ASan takes minutes")
