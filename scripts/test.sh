@@ -2,12 +2,13 @@
 # Builds forcelab and passes every test: the Release build with every test (GUI tests under Xvfb),
 # the Slurm test (a one-node cluster on localhost runs a sharded sweep), the tests again under
 # AddressSanitizer + UndefinedBehaviorSanitizer, the threaded tests under ThreadSanitizer, and the
-# scenario-parser fuzzer for a fixed time from the shipped scenarios.
+# parsers' fuzzers (the scenario's, then each other parser's) for a fixed time from the shipped
+# files.
 # Run scripts/setup.sh first (the README's test command does both).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-2}
-FUZZ_SECONDS=${FUZZ_SECONDS:-60}
+FUZZ_SECONDS=${FUZZ_SECONDS:-30}
 step() { printf '\n=== %s\n' "$*"; }
 # Every build folder is configured through scripts/configure.sh: it keeps the generator a folder
 # was made with (the README's build command uses CMake's default, this script Ninja).
@@ -55,11 +56,12 @@ CC=clang CXX=clang++ ./scripts/configure.sh build-asan -DCMAKE_BUILD_TYPE=RelWit
 cmake --build build-asan -j"$JOBS"
 # Every test again, except: the long physics suites (the paper's findings, Issue2Slice, the
 # Panda's findings and shipped scenarios, the free-axis law over 5 850 poses, the hybrid switch's
-# 10 s noise presses, 36 turns over the workspace, the rate ladder's presses at up to 20 kHz),
-# which under the sanitizers only repeat the Release run's physics at several times the cost; and
-# Newcomer, which configures scratch CMake folders (it tests the scripts, not our code).
+# 10 s noise presses, 36 turns over the workspace, the rate ladder's presses at up to 20 kHz, a full
+# 256 Ki-sample session record replayed), which under the sanitizers only repeat the Release run's
+# physics at several times the cost; and Newcomer, which configures scratch CMake folders (it tests
+# the scripts, not our code).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Issue2Slice|Newcomer|PandaFindings|PandaScenarios|FreeAxis|HybridNoise|Teleop|RateLadder)\.'
+  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Issue2Slice|Newcomer|PandaFindings|PandaScenarios|FreeAxis|HybridNoise|Teleop|RateLadder|LongSession)\.'
 
 step "ThreadSanitizer (threaded tests)"
 # Only the program and the test program of its threads (tests/threads/); GCC's -g1 is its line
@@ -72,29 +74,58 @@ cmake --build build-tsan -j"$JOBS" --target forcelab forcelab_tests_threads
 TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan --output-on-failure --timeout 600 \
   -R '^(SpscQueue|TripleBuffer|TelemetryRing|PeriodicThread|StopSignals|Histogram|Realtime|SweepRunner)'
 
-step "Fuzzing the scenario parser for ${FUZZ_SECONDS} s"
-corpus=$(mktemp -d)
-cp assets/scenarios/*.yaml "$corpus"/
-for f in assets/scenarios/panda/*.yaml; do cp "$f" "$corpus/panda_$(basename "$f")"; done
-[ -d tests/fuzz/corpus ] && cp tests/fuzz/corpus/* "$corpus"/ 2>/dev/null || true
-# A crash, a sanitizer report or a leak fails CI. A timeout or out-of-memory does not, yet: yaml-cpp
-# 0.7's own parser (YAML::LoadAll) takes minutes on some malformed 700-byte inputs the fuzzer finds
-# (a known issue of forcelab's, in the README); the input is kept and named in the log.
-artifacts=$(mktemp -d)
-set +e
-(cd build-asan && ./bin/fuzz_scenario -max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 \
-  -max_len=65536 -timeout=10 -artifact_prefix="$artifacts/" "$corpus")
-fuzz_rc=$?
-set -e
-rm -rf "$corpus"
-if [ "$fuzz_rc" -ne 0 ]; then
-  if { compgen -G "$artifacts/timeout-*" || compgen -G "$artifacts/oom-*"; } >/dev/null &&
-    ! { compgen -G "$artifacts/crash-*" || compgen -G "$artifacts/leak-*"; } >/dev/null; then
-    echo "fuzz: a slow input in the YAML parser (not a crash): $(ls "$artifacts")"
+step "Fuzzing the parsers, ${FUZZ_SECONDS} s each"
+# One libFuzzer target per parser (tests/fuzz/fuzz_NAME.cpp), each from a corpus of the files it
+# reads (fuzz_corpus_NAME below; the log reader's and the shard's are the outputs of short runs of
+# the program itself). A crash, a sanitizer report, a leak, a timeout (one input over 10 s) or an
+# out-of-memory (2 GB) fails CI; the input is kept in the log's folder and named. Every YAML the
+# program reads goes through one bounded reader (app/config/yaml_load), so a slow YAML input is a
+# failure like any other. Add a target: its source, a fuzz_corpus_NAME function, and its name in
+# FUZZ_TARGETS. The leaks of third-party libraries the test stage suppresses (urdfdom's reference
+# cycle on a looped URDF, which the URDF target's mutations make) are not forcelab's either.
+FUZZ_TARGETS=${FUZZ_TARGETS:-scenario urdf mapping virtual_pad sweep_spec set log shard}
+work=$(mktemp -d)
+build-asan/bin/forcelab --headless --quiet --scenario assets/scenarios/default.yaml --no-expect \
+  --set duration=0.2 --out "$work/run" >/dev/null
+build-asan/bin/forcelab sweep tests/sweeps/slurm_small.yaml --set duration=0.1 --shard 0/2 \
+  --out "$work/shard" 2>/dev/null
+seed() {  # seed DIR FILE...: copies the files into a corpus, named by their paths
+  local d=$1
+  shift
+  for f in "$@"; do [ -f "$f" ] && cp "$f" "$d/$(echo "$f" | tr / _)"; done
+  return 0
+}
+fuzz_corpus_scenario() {
+  seed "$1" assets/scenarios/*.yaml assets/scenarios/panda/*.yaml assets/sessions/*.yaml \
+    tests/fuzz/corpus/*
+}
+fuzz_corpus_urdf() { seed "$1" assets/arms/*.urdf; }
+fuzz_corpus_mapping() { seed "$1" assets/mappings/*.yaml; }
+fuzz_corpus_virtual_pad() { seed "$1" assets/sessions/*.pad; }
+fuzz_corpus_sweep_spec() { seed "$1" assets/sweeps/*.yaml tests/sweeps/*.yaml; }
+fuzz_corpus_set() { seed "$1" tests/fuzz/corpus-set/*; }
+fuzz_corpus_log() { seed "$1" "$work/run/log.csv"; }
+fuzz_corpus_shard() { seed "$1" "$work/shard/shard.json" "$work/shard/shard.csv"; }
+fuzz_failed=""
+for target in $FUZZ_TARGETS; do
+  corpus=$(mktemp -d)
+  artifacts=$(mktemp -d)
+  "fuzz_corpus_$target" "$corpus"
+  set +e
+  (cd build-asan && LSAN_OPTIONS=suppressions="$PWD/../tests/lsan.supp" "./bin/fuzz_$target" \
+    -max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 -max_len=65536 -timeout=10 \
+    -artifact_prefix="$artifacts/" "$corpus") >"$work/fuzz-$target.log" 2>&1
+  rc=$?
+  set -e
+  rm -rf "$corpus"
+  if [ "$rc" -ne 0 ]; then
+    tail -n 40 "$work/fuzz-$target.log" >&2
+    echo "fuzz_$target: failed (exit $rc; crash, sanitizer report, leak, timeout or out-of-memory): $artifacts: $(ls "$artifacts")" >&2
+    fuzz_failed="$fuzz_failed $target"
   else
-    echo "fuzz: failed (exit $fuzz_rc): $(ls "$artifacts")" >&2
-    exit 1
+    echo "fuzz_$target: $(grep -o 'Done [0-9]* runs' "$work/fuzz-$target.log" || echo nothing found) in ${FUZZ_SECONDS} s, nothing found"
+    rm -rf "$artifacts"
   fi
-fi
-echo "fuzz: no crash in ${FUZZ_SECONDS} s"
-rm -rf "$artifacts"
+done
+rm -rf "$work"
+[ -z "$fuzz_failed" ] || { echo "fuzz: failed:$fuzz_failed" >&2; exit 1; }

@@ -6,7 +6,6 @@
 #include <string>
 
 #include "app/config/scenario.hpp"
-#include "app/config/scenario_keys.hpp"
 #include "control/model/paper_signals.hpp"
 #include "control/stack/safety_filter.hpp"
 
@@ -94,6 +93,22 @@ ExpectTime timeOf(const Val& v) {
 std::string timeText(const ExpectTime& t, bool offset) {
   if (t.from_end) return t.value == 0 ? "end" : "end-" + num(-t.value);
   return offset && t.value > 0 ? "+" + num(t.value) : num(t.value);
+}
+
+/// A copy of `n` without the reader's line tags (yaml_load.hpp): the source a writer copies.
+YAML::Node untagged(const YAML::Node& n) {
+  if (n.IsScalar()) return YAML::Node(n.Scalar());
+  if (n.IsSequence()) {
+    YAML::Node out(YAML::NodeType::Sequence);
+    for (const YAML::Node& x : n) out.push_back(untagged(x));
+    return out;
+  }
+  if (n.IsMap()) {
+    YAML::Node out(YAML::NodeType::Map);
+    for (auto it = n.begin(); it != n.end(); ++it) out[it->first.Scalar()] = untagged(it->second);
+    return out;
+  }
+  return YAML::Node(YAML::NodeType::Null);
 }
 
 struct EntryParser {
@@ -243,12 +258,12 @@ struct EntryParser {
     const std::string shape = e.kind == ExpectKind::kCount
                                   ? "min and/or max, near with tol, or equal"
                                   : "min and/or max, or near with tol";
-    if (min_v) e.min = number(*min_v, keys::range("expect[i].min"));
-    if (max_v) e.max = number(*max_v, keys::range("expect[i].max"));
-    if (near_v) e.near = number(*near_v, keys::range("expect[i].near"));
-    if (tol_v) e.tol = number(*tol_v, keys::range("expect[i].tol"));
+    if (min_v) e.min = number(*min_v, expectRange("min"));
+    if (max_v) e.max = number(*max_v, expectRange("max"));
+    if (near_v) e.near = number(*near_v, expectRange("near"));
+    if (tol_v) e.tol = number(*tol_v, expectRange("tol"));
     if (equal_v) {
-      const double n = static_cast<double>(integer(*equal_v, keys::range("expect[i].equal")));
+      const double n = static_cast<double>(integer(*equal_v, expectRange("equal")));
       if (min_v || max_v || near_v || tol_v)
         equal_v->fail("equal with other bounds", "equal alone, or " + shape);
       e.min = n;
@@ -269,7 +284,7 @@ struct EntryParser {
     if (last_v) {
       if (from_v || to_v) last_v->fail("last with from or to", "last alone, or from and/or to");
       if (after_v) last_v->fail("last with after", "from and/or to with after");
-      const double x = number(*last_v, keys::range("expect[i].last"));
+      const double x = number(*last_v, expectRange("last"));
       if (x > s.duration)
         last_v->fail(num(x) + " s, longer than the run (duration " + num(s.duration) + " s)",
                      "at most the duration");
@@ -281,7 +296,7 @@ struct EntryParser {
     if (index_v && !after_v) index_v->fail("index without after", "index with after: EVENT");
     if (after_v) {
       e.after = eventOf(*after_v);
-      if (index_v) e.index = static_cast<int>(integer(*index_v, keys::range("expect[i].index")));
+      if (index_v) e.index = static_cast<int>(integer(*index_v, expectRange("index")));
     }
     // What can be checked now: the times of absolute bounds (and of offsets from a switch or gain
     // change, whose times the scenario's events give) against [0, duration].
@@ -408,7 +423,7 @@ struct EntryParser {
     kindOf(entry);
     {
       YAML::Emitter out;
-      out << YAML::Flow << entry.node;
+      out << YAML::Flow << untagged(entry.node);
       e.source = out.c_str();
     }
     forEach(entry, allowed(), [&](const std::string& k, const Val& v) {
@@ -477,7 +492,7 @@ struct EntryParser {
           throw Fail{key, line,
                      "found " + col + " without joint; allowed joint: 0.." +
                          std::to_string(s.arm.joints() - 1)};
-        e.axis = static_cast<int>(integer(*joint_v, keys::range("expect[i].joint")));
+        e.axis = static_cast<int>(integer(*joint_v, expectRange("joint")));
         if (e.axis >= s.arm.joints())
           joint_v->fail("joint " + std::to_string(e.axis) + " on an arm of " +
                             std::to_string(s.arm.joints()) + " joints",

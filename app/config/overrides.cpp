@@ -3,6 +3,8 @@
 #include <cctype>
 #include <charconv>
 
+#include "app/config/scenario.hpp"
+
 namespace forcelab::app {
 
 namespace {
@@ -19,7 +21,8 @@ constexpr const char* kKeySyntax =
 
 bool isNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; }
 
-/// Splits a key into segments; false on bad syntax.
+/// Splits a key into segments; false on bad syntax. An index is decimal digits (leading zeros
+/// read as the same index: the canonical key has none).
 bool splitKey(const std::string& key, std::vector<Segment>& out) {
   out.clear();
   std::size_t i = 0;
@@ -30,6 +33,7 @@ bool splitKey(const std::string& key, std::vector<Segment>& out) {
     while (i < key.size() && key[i] == '[') {
       ++i;
       std::size_t v = 0;
+      if (i >= key.size() || key[i] < '0' || key[i] > '9') return false;  // no sign, no space
       const auto r = std::from_chars(key.data() + i, key.data() + key.size(), v);
       if (r.ec != std::errc() || r.ptr == key.data() + i) return false;
       i = static_cast<std::size_t>(r.ptr - key.data());
@@ -42,6 +46,21 @@ bool splitKey(const std::string& key, std::vector<Segment>& out) {
     if (key[i] != '.') return false;
     ++i;
   }
+}
+
+/// The key as segments say it: "arm.q0[00]" is "arm.q0[0]".
+std::string canonical(const std::vector<Segment>& segs) {
+  std::string k;
+  for (const Segment& s : segs) {
+    if (!k.empty()) k += '.';
+    k += s.name;
+    for (const std::size_t i : s.index) {
+      k += '[';  // appended piece by piece: GCC 12 warns (-Wrestrict) on "[" + to_string(i)
+      k += std::to_string(i);
+      k += ']';
+    }
+  }
+  return k;
 }
 
 std::string trim(const std::string& s) {
@@ -63,7 +82,7 @@ std::string typeIn(const YAML::Node& root) {
       if (const YAML::Node t = c["type"]; t && t.IsScalar()) return t.Scalar();
     }
   }
-  return "integral";
+  return std::string(kDefaultStrategy);
 }
 
 /// The controller type an override sets, if it sets one.
@@ -158,47 +177,20 @@ void setAt(YAML::Node& root, const Override& o, const YAML::Node& value, const L
   cur = value;
 }
 
-/// A copy of `n` without source marks: an override's value has no line in the file, so a message
-/// about it falls back to the line of the nearest key the file has.
-YAML::Node unmarked(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Scalar:
-      return YAML::Node(n.Scalar());
-    case YAML::NodeType::Sequence: {
-      YAML::Node out(YAML::NodeType::Sequence);
-      for (std::size_t i = 0; i < n.size(); ++i) out.push_back(unmarked(n[i]));
-      return out;
-    }
-    case YAML::NodeType::Map: {
-      YAML::Node out(YAML::NodeType::Map);
-      for (auto it = n.begin(); it != n.end(); ++it)
-        out[unmarked(it->first)] = unmarked(it->second);
-      return out;
-    }
-    default:
-      return YAML::Node(YAML::NodeType::Null);
-  }
-}
-
-/// An override's VALUE as YAML (empty: null), at most a few levels deep.
+/// An override's VALUE as YAML (empty: null), at most a few levels deep, through the one YAML
+/// reader: without line marks (a value on the command line has no line in the file, so a message
+/// about it falls back to the line of the nearest key the file has) and without anchors or
+/// aliases (nine nested levels of ten aliases in 403 bytes would expand to 1e9 nodes).
 std::optional<YAML::Node> loadValue(const std::string& text, std::string& why) {
-  if (text.find('\0') != std::string::npos || cfg::nestingDepth(text) > 8) {
-    why = "found " + cfg::shorten(text) + "; allowed a YAML value nested at most 8 deep";
-    return std::nullopt;
-  }
-  try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      why = "found several YAML documents; allowed one value";
-      return std::nullopt;
-    }
-    return docs.empty() ? YAML::Node(YAML::NodeType::Null) : unmarked(docs[0]);
-  } catch (const YAML::Exception& e) {
-    why = "found malformed YAML (" + e.msg +
-          "); allowed a YAML value (a number, a name, [a, b], "
-          "{k: v})";
-    return std::nullopt;
-  }
+  YamlLimits lim;
+  lim.max_nesting = 8;
+  lim.aliases = false;
+  lim.marks = false;
+  lim.allowed = "a YAML value (a number, a name, [a, b], {k: v})";
+  ConfigError e;
+  std::optional<YAML::Node> v = loadYamlText(text, "--set", lim, e);
+  if (!v) why = e.message;
+  return v;
 }
 
 }  // namespace
@@ -211,12 +203,16 @@ std::string yamlNumber(double v) {
 }
 
 Override makeOverride(const std::string& key, const std::string& value) {
-  return Override{key + "=" + value, key, value};
+  std::vector<Segment> segs;
+  const std::string k = splitKey(key, segs) ? canonical(segs) : key;
+  return Override{key + "=" + value, k, value};
 }
+
+std::string overrideLabel(const std::string& raw) { return "--set " + cfg::shorten(raw); }
 
 bool parseOverride(const std::string& arg, Override& out, ConfigError& err) {
   err = ConfigError{};
-  err.file = "--set " + arg;
+  err.file = overrideLabel(arg);
   const std::size_t eq = arg.find('=');
   if (eq == std::string::npos) {
     err.message = "found no '='; allowed KEY=VALUE with KEY " + std::string(kKeySyntax);
@@ -231,6 +227,30 @@ bool parseOverride(const std::string& arg, Override& out, ConfigError& err) {
     err.message = "found a malformed key; allowed " + std::string(kKeySyntax);
     return false;
   }
+  out.key = canonical(segs);
+  return true;
+}
+
+bool addOverride(std::vector<Override>& list, const Override& o, ConfigError& err) {
+  for (const Override& before : list) {
+    if (before.key != o.key) continue;
+    err = ConfigError{};
+    err.file = overrideLabel(o.raw);
+    err.key = cfg::shorten(o.key);
+    err.message = "found a second override of the key (also " + overrideLabel(before.raw) +
+                  "); allowed each key once";
+    return false;
+  }
+  list.push_back(o);
+  return true;
+}
+
+bool addOverrides(std::vector<Override>& list, const std::vector<std::string>& args,
+                  ConfigError& err) {
+  for (const std::string& arg : args) {
+    Override o;
+    if (!parseOverride(arg, o, err) || !addOverride(list, o, err)) return false;
+  }
   return true;
 }
 
@@ -244,8 +264,8 @@ bool applyOverrides(YAML::Node& root, const ParseOptions& opt, const ListOf& lis
     std::optional<YAML::Node> v = loadValue(o.value, why);
     if (!v) {
       err = ConfigError{};
-      err.file = "--set " + o.raw;
-      err.key = o.key;
+      err.file = overrideLabel(o.raw);
+      err.key = cfg::shorten(o.key);
       err.message = why;
       return false;
     }
@@ -266,8 +286,8 @@ bool applyOverrides(YAML::Node& root, const ParseOptions& opt, const ListOf& lis
       setAt(root, opt.overrides[k], values[k], list_of);
     } catch (const Failure& f) {
       err = ConfigError{};
-      err.file = "--set " + opt.overrides[k].raw;
-      err.key = f.key;
+      err.file = overrideLabel(opt.overrides[k].raw);
+      err.key = cfg::shorten(f.key);
       err.message = f.message;
       return false;
     }
@@ -280,9 +300,14 @@ int overrideFor(const ParseOptions& opt, const std::string& key) {
     return inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 &&
            (inner[outer.size()] == '.' || inner[outer.size()] == '[');
   };
+  // The override of that very key first: "surface=abc" then "surface.damping=20" fails on key
+  // 'surface' while applying the second, and the first is the one to blame (a sweep's bad value
+  // was blamed on the next axis).
+  for (int k = static_cast<int>(opt.overrides.size()) - 1; k >= 0; --k)
+    if (opt.overrides[static_cast<std::size_t>(k)].key == key) return k;
   for (int k = static_cast<int>(opt.overrides.size()) - 1; k >= 0; --k) {
     const std::string& ok = opt.overrides[static_cast<std::size_t>(k)].key;
-    if (ok == key || within(key, ok) || within(ok, key)) return k;
+    if (within(key, ok) || within(ok, key)) return k;
   }
   return -1;
 }

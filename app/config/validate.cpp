@@ -47,6 +47,43 @@ std::string oneLine(const std::string& s) {
   return out;
 }
 
+std::string utf8Escaped(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    // The length of a well-formed sequence starting here (Unicode 15, table 3-7), or 0.
+    std::size_t len = 0;
+    auto cont = [&](std::size_t k, unsigned lo = 0x80, unsigned hi = 0xBF) {
+      if (i + k >= s.size()) return false;
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      return c >= lo && c <= hi;
+    };
+    if (b < 0x80) {
+      len = 1;
+    } else if (b >= 0xC2 && b <= 0xDF) {
+      len = cont(1) ? 2 : 0;
+    } else if (b >= 0xE0 && b <= 0xEF) {
+      const unsigned lo = b == 0xE0 ? 0xA0 : 0x80, hi = b == 0xED ? 0x9F : 0xBF;
+      len = cont(1, lo, hi) && cont(2) ? 3 : 0;
+    } else if (b >= 0xF0 && b <= 0xF4) {
+      const unsigned lo = b == 0xF0 ? 0x90 : 0x80, hi = b == 0xF4 ? 0x8F : 0xBF;
+      len = cont(1, lo, hi) && cont(2) && cont(3) ? 4 : 0;
+    }
+    if (len == 0) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", b);
+      out += buf;
+      ++i;
+    } else {
+      out.append(s.substr(i, len));
+      i += len;
+    }
+  }
+  return out;
+}
+
 std::optional<std::string> readConfigFile(const std::string& path, std::size_t max_bytes,
                                           std::string_view what, ConfigError& err) {
   err = ConfigError{};
@@ -123,42 +160,7 @@ std::optional<std::string> readConfigFile(const std::string& path, std::size_t m
   return text;
 }
 
-std::optional<YAML::Node> loadYamlText(const std::string& text, const std::string& file,
-                                       int max_nesting, ConfigError& err) {
-  err = ConfigError{};
-  err.file = file;
-  if (text.find('\0') != std::string::npos) {
-    err.message = "found a NUL byte; allowed a YAML text file";
-    return std::nullopt;
-  }
-  const int depth = cfg::nestingDepth(text);
-  if (depth > max_nesting) {
-    err.message = "found collections nested " + std::to_string(depth) + " deep; allowed at most " +
-                  std::to_string(max_nesting);
-    return std::nullopt;
-  }
-  try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      err.line = cfg::lineOf(docs[1], 0);
-      err.message = "found " + std::to_string(docs.size()) +
-                    " YAML documents (separated by '---'); allowed one";
-      return std::nullopt;
-    }
-    return docs.empty() ? YAML::Node(YAML::NodeType::Null) : docs[0];
-  } catch (const YAML::Exception& e) {
-    err.line = e.mark.is_null() ? 0 : e.mark.line + 1;
-    err.message = "found malformed YAML (" + e.msg + "); allowed a YAML map";
-    return std::nullopt;
-  }
-}
-
 namespace cfg {
-
-int lineOf(const YAML::Node& n, int fallback) {
-  const YAML::Mark m = n.Mark();
-  return m.line >= 0 && !m.is_null() ? m.line + 1 : fallback;
-}
 
 std::string shorten(std::string s) {
   for (char& c : s)
@@ -275,10 +277,10 @@ control::VecJ vecN(const Val& v, int n, const Range& r, bool scalar_fills, bool 
 /// Walks a map, rejecting unknown and repeated keys; calls `fn(name, value)` for each entry.
 void forEach(const Val& m, std::initializer_list<std::string_view> allowed,
              const std::function<void(const std::string&, const Val&)>& fn) {
-  forEach(m, std::vector<std::string_view>(allowed), fn);
+  forEach(m, std::span<const std::string_view>(allowed.begin(), allowed.size()), fn);
 }
 
-void forEach(const Val& m, const std::vector<std::string_view>& allowed,
+void forEach(const Val& m, std::span<const std::string_view> allowed,
              const std::function<void(const std::string&, const Val&)>& fn) {
   std::string list;
   for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
@@ -352,15 +354,25 @@ int nestingDepth(const std::string& text) {
   return std::max(max_depth, dashes_max);
 }
 
-int xmlNestingDepth(std::string_view text, int stop_at) {
-  int depth = 0, max_depth = 0;
+int xmlNestingDepth(std::string_view text, int stop_at) { return xmlOutline(text, stop_at).depth; }
+
+XmlOutline xmlOutline(std::string_view text, int stop_at, std::string_view counted) {
+  XmlOutline out;
+  int depth = 0;
   std::size_t i = 0;
   const std::size_t n = text.size();
   auto skipPast = [&](std::string_view end) {
     const std::size_t k = text.find(end, i);
     i = k == std::string_view::npos ? n : k + end.size();
   };
-  while (i < n && max_depth <= stop_at) {
+  auto nameAt = [&](std::size_t k) {
+    std::size_t e = k;
+    while (e < n && text[e] != '>' && text[e] != '/' && text[e] != ' ' && text[e] != '\t' &&
+           text[e] != '\n' && text[e] != '\r')
+      ++e;
+    return text.substr(k, e - k);
+  };
+  while (i < n && out.depth <= stop_at) {
     const std::size_t lt = text.find('<', i);
     if (lt == std::string_view::npos) break;
     i = lt + 1;
@@ -375,7 +387,13 @@ int xmlNestingDepth(std::string_view text, int stop_at) {
       depth = std::max(0, depth - 1);
       skipPast(">");
     } else {
-      // A start tag: to its '>' outside quoted attribute values; "/>" closes it at once.
+      // A start tag: its name, then to its '>' outside quoted attribute values; "/>" closes it.
+      const std::string_view name = nameAt(i);
+      if (depth == 0) {
+        if (out.top_elements == 0) out.first_top = std::string(name);
+        ++out.top_elements;
+      }
+      if (!counted.empty() && name == counted) ++out.counted;
       char quote = 0;
       bool self_closing = false;
       while (i < n) {
@@ -389,10 +407,10 @@ int xmlNestingDepth(std::string_view text, int stop_at) {
           break;
         }
       }
-      if (!self_closing) max_depth = std::max(max_depth, ++depth);
+      if (!self_closing) out.depth = std::max(out.depth, ++depth);
     }
   }
-  return max_depth;
+  return out;
 }
 
 }  // namespace cfg

@@ -2,7 +2,7 @@
 // gamepad mapping and the virtual-gamepad script. One error type, one way to say "found X; allowed
 // Y" with the file, the dotted key and the line, one set of checks for numbers, ranges, lists and
 // maps (unknown and repeated keys are errors), and one way to read a file (regular files only,
-// size-limited, never a FIFO or a device) and YAML text (one document, bounded nesting).
+// size-limited, never a FIFO or a device); YAML text comes through app/config/yaml_load.hpp.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -14,10 +14,11 @@
 #include <initializer_list>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
-#include <vector>
 
+#include "app/config/yaml_load.hpp"
 #include "control/model/types.hpp"
 
 namespace forcelab::app {
@@ -35,16 +36,17 @@ struct ConfigError {
 /// `s` with control characters escaped (\n, \r, \xNN): messages that quote input stay one line.
 std::string oneLine(const std::string& s);
 
+/// `s` as valid UTF-8: every byte that does not belong to a well-formed UTF-8 sequence (a Latin-1
+/// file name, a truncated sequence, an overlong form, a surrogate) written as the text "\xNN".
+/// Every string that reaches a JSON file goes through it (JSON holds Unicode text only, and
+/// nlohmann::json::dump throws on anything else).
+std::string utf8Escaped(std::string_view s);
+
 /// Reads a whole file that must be a regular file of at most `max_bytes` (checked before reading:
 /// a FIFO, a device such as /dev/zero or a folder is refused without blocking). `what` names the
 /// file's role in messages ("scenario", "gamepad mapping"). On failure: nullopt and `err`.
 std::optional<std::string> readConfigFile(const std::string& path, std::size_t max_bytes,
                                           std::string_view what, ConfigError& err);
-
-/// Parses YAML text for `file`: no NUL byte, at most `max_nesting` levels of collections (checked
-/// before yaml-cpp recurses), exactly one document. On failure: nullopt and `err`.
-std::optional<YAML::Node> loadYamlText(const std::string& text, const std::string& file,
-                                       int max_nesting, ConfigError& err);
 
 namespace cfg {
 
@@ -126,7 +128,6 @@ constexpr Range positive(double hi, std::string_view unit = {}) {
   return {0, hi, true, false, unit};
 }
 
-int lineOf(const YAML::Node& n, int fallback);
 /// `s` on one line and at most 40 characters, for quoting input.
 std::string shorten(std::string s);
 /// What a node is, for "found X".
@@ -187,8 +188,8 @@ control::VecJ vecN(const Val& v, int n, const Range& r, bool scalar_fills, bool 
 /// null value ("rates:" with nothing) calls nothing (every default).
 void forEach(const Val& m, std::initializer_list<std::string_view> allowed,
              const std::function<void(const std::string&, const Val&)>& fn);
-/// The same with the allowed keys from a table (a list built at run time).
-void forEach(const Val& m, const std::vector<std::string_view>& allowed,
+/// The same with the allowed names in a list made at run time (the key table's sections).
+void forEach(const Val& m, std::span<const std::string_view> allowed,
              const std::function<void(const std::string&, const Val&)>& fn);
 
 /// The deepest nesting of flow collections and of block sequence dashes on one line: a rough
@@ -200,6 +201,17 @@ int nestingDepth(const std::string& text);
 /// pre-check for XML parsers that recurse per element (TinyXML under urdfdom). Stops counting once
 /// past `stop_at` (the caller's limit), so hostile input costs one pass at most.
 int xmlNestingDepth(std::string_view text, int stop_at);
+
+/// What the same one pass finds of an XML document's shape, before a parser sees it: the deepest
+/// nesting, the elements at the top level (and the name of the first), and how many elements of
+/// `counted` (a name, such as "link") there are at any depth.
+struct XmlOutline {
+  int depth = 0;          // counted up to the pass's stop_at, as xmlNestingDepth
+  int top_elements = 0;   // elements at depth 1 (a document has one: the root)
+  std::string first_top;  // the first one's name
+  long long counted = 0;  // elements named `counted`
+};
+XmlOutline xmlOutline(std::string_view text, int stop_at, std::string_view counted = {});
 
 }  // namespace cfg
 }  // namespace forcelab::app

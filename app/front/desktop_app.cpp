@@ -1,3 +1,5 @@
+#include "app/front/desktop_app.hpp"
+
 #include <SDL.h>
 
 #include <cmath>
@@ -12,15 +14,14 @@
 #include "app/front/report.hpp"
 
 #ifdef FORCELAB_HAVE_UI
-#include "app/front/desktop_app.hpp"
 #include "app/front/desktop_prefs.hpp"
 #include "app/front/reference.hpp"
+#include "app/front/ui_bridge.hpp"
 #include "app/input/rumble.hpp"
 #include "app/input/virtual_pad.hpp"
 #include "app/output/atomic_file.hpp"
 #include "app/output/log_csv.hpp"
 #include "app/output/session_writer.hpp"
-#include "app/output/ui_bridge.hpp"
 #include "app/runtime/simulation.hpp"
 #include "ui/offscreen.hpp"
 #endif

@@ -33,35 +33,51 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kTestUsage =
-    "usage: forcelab test PATH... [--jobs N] [--junit FILE] [--out DIR] [--keep-logs]\n"
-    "                     [--set KEY=VALUE ...] [--keep-events] [--filter GLOB]\n"
-    "  PATH            a scenario file, or a folder searched recursively for scenario files\n"
-    "                  with an expect: block\n"
-    "  --jobs N        worker threads (default: every core)\n"
-    "  --junit FILE    write JUnit XML: a testsuite per folder, a testcase per scenario\n"
-    "  --out DIR       keep log.csv and summary.json of every failed scenario in DIR/PATH/\n"
-    "  --keep-logs     ... of every scenario\n"
-    "  --set KEY=VALUE override a scenario key in every scenario (repeatable)\n"
-    "  --keep-events   with --set controller.type: keep the original strategy's event gains\n"
-    "  --filter GLOB   only the scenarios whose path (or file name) matches GLOB\n"
-    "Prints a line per scenario as it finishes and ends with \"N passed, M failed\". Exit status:\n"
-    "0 every scenario passed, 4 one failed (or did not load), 2 invalid command line, 1\n"
-    "interrupted or a file could not be written.\n";
+int runTestCommand(const cli::Args& a);
+
+constexpr cli::Flag kTestFlags[] = {
+    {"--jobs", "N", "worker threads (default: every core)", false, cli::jobCount},
+    {"--junit", "FILE", "write JUnit XML: a testsuite per folder, a testcase per scenario", false,
+     cli::fileName},
+    {"--out", "DIR", "keep log.csv and summary.json of every failed scenario in DIR/PATH/", false,
+     cli::folderName},
+    {"--keep-logs", "", "... of every scenario (with --out)"},
+    {"--set", "KEY=VALUE", "override a scenario key in every scenario (repeatable)", true},
+    {"--keep-events", "", "with --set controller.type: keep the original strategy's event gains"},
+    {"--filter", "GLOB", "only the scenarios whose path (or file name) matches GLOB", false,
+     cli::fileName},
+};
+
+constexpr cli::Command kTest{
+    .name = "test",
+    .mode = "",
+    .synopsis =
+        "forcelab test PATH... [--jobs N] [--junit FILE] [--out DIR] [--keep-logs]\n"
+        "                     [--set KEY=VALUE ...] [--keep-events] [--filter GLOB]\n"
+        "  PATH  a scenario file, or a folder searched recursively for scenario files\n"
+        "        with an expect: block",
+    .positional = "PATH",
+    .min_positional = 1,
+    .max_positional = -1,
+    .flags = kTestFlags,
+    .epilog =
+        "Prints a line per scenario as it finishes and ends with \"N passed, M failed\". Exit "
+        "status:\n0 every scenario passed, 4 one failed (or did not load), 2 invalid command line, "
+        "1\ninterrupted or a file could not be written.\n",
+    .run = runTestCommand};
 
 /// At most this many entries are looked at in a folder walk (a bound on input-driven loops).
 constexpr std::size_t kMaxWalkEntries = 200000;
 
-int usage(const std::string& msg) {
-  std::fprintf(stderr, "forcelab test: %s (see forcelab test --help)\n", oneLine(msg).c_str());
-  return 2;
+int usage(const cli::Args& a, const std::string& msg) {
+  return cli::invalid(a, msg + " (see forcelab test --help)");
 }
 
 /// The scenario file's top-level keys (from the key table: what comes before '.' or '[').
 const std::set<std::string>& scenarioTopKeys() {
   static const std::set<std::string> keys = [] {
     std::set<std::string> k;
-    for (const auto& e : keys::kScenarioKeys) {
+    for (const auto& e : scenarioKeys()) {
       const std::string key(e.key);
       k.insert(key.substr(0, key.find_first_of(".[")));
     }
@@ -353,7 +369,8 @@ bool collectTestFiles(const std::vector<std::string>& paths, const std::string& 
 bool runTestSuite(const std::vector<std::string>& files, int jobs, const TestOptions& o,
                   std::vector<TestResult>& results,
                   const std::function<void(const TestResult&)>& on_result,
-                  const std::function<void(const sweep::PoolStatus&)>& tick, double period_s) {
+                  const std::function<void(const sweep::PoolStatus&)>& tick, double period_s,
+                  std::string& err, const std::function<void(const std::string&)>& notice) {
   results.assign(files.size(), TestResult{});
   auto job = [&](std::size_t k) {
     Result r = runOne(files[k], o);
@@ -361,73 +378,34 @@ bool runTestSuite(const std::vector<std::string>& files, int jobs, const TestOpt
     results[k] = std::move(r);
     return o.cancel == nullptr || !o.cancel->load();  // a stop signal: the pool stops by itself
   };
-  return sweep::runPool(files.size(), jobs, job, tick, period_s);
+  return sweep::runPool(files.size(), jobs, job, tick, period_s, err, notice);
 }
 
-int runTest(int argc, char** argv) {
-  std::vector<std::string> paths;
-  std::string junit, out, filter;
-  bool keep_logs = false;
-  int jobs = 0;
+namespace {
+
+int runTestCommand(const cli::Args& a) {
+  const std::vector<std::string>& paths = a.positional();
+  const std::string junit = a.value("--junit"), out = a.value("--out"),
+                    filter = a.value("--filter");
+  const bool keep_logs = a.has("--keep-logs");
+  const int jobs = a.has("--jobs") ? std::stoi(a.value("--jobs")) : 0;
   ParseOptions parse;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kTestUsage, stdout);
-      return sayOut("") ? 0 : 1;
-    } else if (a == "--jobs") {
-      const char* v = value();
-      long long n = 0;
-      if (!v || !cfg::parseInt(v, n) || n < 1 || n > 4096)
-        return usage("--jobs needs a number of worker threads in 1..4096");
-      jobs = static_cast<int>(n);
-    } else if (a == "--junit") {
-      const char* v = value();
-      if (!v || !*v) return usage("--junit needs a FILE");
-      junit = v;
-    } else if (a == "--out") {
-      const char* v = value();
-      if (!v || !*v) return usage("--out needs a DIR");
-      out = v;
-    } else if (a == "--keep-logs") {
-      keep_logs = true;
-    } else if (a == "--filter") {
-      const char* v = value();
-      if (!v || !*v) return usage("--filter needs a GLOB");
-      filter = v;
-    } else if (a == "--set") {
-      const char* v = value();
-      if (!v) return usage("--set needs KEY=VALUE");
-      Override o;
-      ConfigError ce;
-      if (!parseOverride(v, o, ce)) {
-        std::fprintf(stderr, "forcelab test: %s\n", ce.str().c_str());
-        return 2;
-      }
-      parse.overrides.push_back(o);
-    } else if (a == "--keep-events") {
-      parse.keep_events = true;
-    } else if (a.rfind("--", 0) == 0) {
-      return usage("unknown argument '" + a + "'");
-    } else {
-      paths.push_back(a);
-    }
-  }
-  if (paths.empty()) return usage("needs a PATH (a scenario file or a folder)");
-  if (keep_logs && out.empty()) return usage("--keep-logs needs --out DIR");
+  parse.keep_events = a.has("--keep-events");
+  if (ConfigError ce; !addOverrides(parse.overrides, a.values("--set"), ce))
+    return cli::invalid(a, ce.str());
+  if (keep_logs && out.empty()) return usage(a, "--keep-logs needs --out DIR");
   std::string err;
-  if (!out.empty() && !checkOutputDir(out, err)) return usage(err);
+  if (!out.empty() && !checkOutputDir(out, err)) return usage(a, err);
   if (!junit.empty()) {
     const fs::path parent = fs::absolute(fs::path(junit)).parent_path();
     std::error_code ec;
     if (!fs::is_directory(parent, ec) || ::access(parent.c_str(), W_OK | X_OK) != 0 ||
         fs::is_directory(junit, ec))
-      return usage("--junit " + junit + ": found no writable folder to write the file in; " +
-                   "allowed a file in an existing, writable folder");
+      return usage(a, "--junit " + junit + ": found no writable folder to write the file in; " +
+                          "allowed a file in an existing, writable folder");
   }
   TestFiles files;
-  if (!collectTestFiles(paths, filter, files, err)) return usage(err);
+  if (!collectTestFiles(paths, filter, files, err)) return usage(a, err);
   if (!files.skipped.empty()) {
     std::map<std::string, std::vector<std::string>> by;
     for (const auto& s : files.skipped)
@@ -445,7 +423,7 @@ int runTest(int argc, char** argv) {
     std::fprintf(stderr, "forcelab test: %s\n", oneLine(msg).c_str());
   }
   if (files.tests.empty())
-    return usage("found no scenario with expectations under the paths given");
+    return usage(a, "found no scenario with expectations under the paths given");
 
   TestOptions options;
   options.parse = parse;
@@ -468,8 +446,16 @@ int runTest(int argc, char** argv) {
     printer.line(line);
   };
   auto tick = [&](const sweep::PoolStatus& p) { printer.tick(p.running); };
-  const bool complete = runTestSuite(files.tests, jobs, options, results, report, tick, 0.25);
+  std::string pool_err;
+  const bool complete = runTestSuite(
+      files.tests, jobs, options, results, report, tick, 0.25, pool_err, [](const std::string& n) {
+        std::fprintf(stderr, "forcelab test: note: %s\n", oneLine(n).c_str());
+      });
   printer.end();
+  if (!pool_err.empty()) {
+    std::fprintf(stderr, "forcelab test: %s\n", oneLine(pool_err).c_str());
+    return 1;
+  }
   std::size_t passed = 0, failed = 0, not_run = 0;
   for (const Result& r : results) {
     if (!r.ran)
@@ -492,5 +478,9 @@ int runTest(int argc, char** argv) {
   if (!sayOut(summary + "\n")) status = 1;
   return status;
 }
+
+}  // namespace
+
+const cli::Command& testCommand() { return kTest; }
 
 }  // namespace forcelab::app

@@ -14,14 +14,16 @@
 
 #include "app/config/expectations.hpp"
 #include "app/config/overrides.hpp"
+#include "app/front/args.hpp"
 #include "app/sweep/pool.hpp"
 
 namespace forcelab::app {
 
-/// The command (argv after "test"); returns the exit status: 0 every scenario passed, 4
-/// (kExitExpectationFailed) one failed or did not load, 2 invalid command line or no scenario
-/// with expectations found, 1 interrupted or a file could not be written.
-int runTest(int argc, char** argv);
+/// `forcelab test PATH...`: its flags, its usage and what runs it (cli::dispatch). Its exit
+/// status: 0 every scenario passed, 4 (kExitExpectationFailed) one failed or did not load, 2
+/// invalid command line or no scenario with expectations found, 1 interrupted or a file could not
+/// be written.
+const cli::Command& testCommand();
 
 /// What a folder walk found: the scenario files with expectations, and every other YAML file
 /// with why it was skipped ("no expectations", "not a scenario: ...", "filtered out").
@@ -63,10 +65,12 @@ struct TestResult {
 /// Runs `files` on the sweep runner's workers (sweep::runPool: `jobs` threads, 0 every core),
 /// each as forcelab test runs it; `results` has one entry per file, in order. `on_result` is
 /// called on a worker as each scenario finishes (not for one interrupted), `tick` on the calling
-/// thread every `period_s`. True when every scenario ran (false: a stop signal or o.cancel).
+/// thread every `period_s`, `notice` with a line for the user (fewer workers than asked). True
+/// when every scenario ran (false: a stop signal or o.cancel, or no worker thread: `err`).
 bool runTestSuite(const std::vector<std::string>& files, int jobs, const TestOptions& o,
                   std::vector<TestResult>& results,
                   const std::function<void(const TestResult&)>& on_result,
-                  const std::function<void(const sweep::PoolStatus&)>& tick, double period_s);
+                  const std::function<void(const sweep::PoolStatus&)>& tick, double period_s,
+                  std::string& err, const std::function<void(const std::string&)>& notice = {});
 
 }  // namespace forcelab::app

@@ -33,7 +33,11 @@ endforeach()
 # module is everything else here.
 file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 pybind11_add_module(_forcelab MODULE NO_EXTRAS ${_src})
-target_include_directories(_forcelab PRIVATE ${FORCELAB_INCLUDE_ROOT_app})
+# The module's own include root: app/'s rooms, all ranked below it (front < python), as
+# Architecture.AppRoomsIncludeOnlyRoomsBelowThem checks.
+forcelab_include_root(app_python control physics app/python app/config app/input app/runtime
+                      app/output app/analysis app/sweep app/front)
+target_include_directories(_forcelab PRIVATE ${FORCELAB_INCLUDE_ROOT_app_python})
 target_link_libraries(_forcelab PRIVATE forcelab_app_front forcelab_app_sweep forcelab_app_analysis
                       forcelab_app_output forcelab_app_runtime forcelab_app_config)
 target_compile_definitions(_forcelab PRIVATE FORCELAB_ASSET_DIR="${FORCELAB_ASSET_DIR}"

@@ -23,12 +23,8 @@ std::shared_ptr<const ScenarioHandle> parse(ScenarioHandle h) {
 
 void addOverrides(app::ParseOptions& opt, const std::vector<std::string>& sets,
                   const std::string& file) {
-  for (const std::string& s : sets) {
-    app::Override ov;
-    app::ConfigError ce;
-    if (!app::parseOverride(s, ov, ce)) throw InputError(ce, file);
-    opt.overrides.push_back(ov);
-  }
+  app::ConfigError ce;
+  if (!app::addOverrides(opt.overrides, sets, ce)) throw InputError(ce, file);
 }
 
 }  // namespace

@@ -1,10 +1,13 @@
 #include "app/python/scenario_values.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 
+#include "app/config/scenario_keys.hpp"
+#include "app/config/validate.hpp"
 #include "app/runtime/simulation.hpp"
 #include "control/model/arm_model.hpp"
-#include "control/stack/safety_filter.hpp"
 #include "control/strategies/strategy.hpp"
 
 namespace forcelab::python {
@@ -58,101 +61,53 @@ py::dict startGains(const app::Scenario& sc) {
   return d;
 }
 
-py::dict arm(const app::Scenario& sc) {
-  py::dict d;
-  d["model"] = sc.arm.model;
-  d["model_path"] = sc.arm.model_path;
-  d["q0"] = listOf(sc.arm.q0);
-  d["sensor_frame"] = sc.arm.desc ? sc.arm.desc->sensor_frame : sc.arm.sensor_frame;
-  d["tool_frame"] = sc.arm.desc ? sc.arm.desc->tool_frame : sc.arm.tool_frame;
-  d["tip_radius"] = sc.arm.tip_radius;
-  return d;
+/// A scalar the key table's writer emitted, as the Python value it stands for.
+py::object scalarOf(const YAML::Node& n) {
+  const std::string& s = n.Scalar();
+  if (n.Tag() == "!") return py::str(s);  // quoted: a string
+  if (s == "true") return py::bool_(true);
+  if (s == "false") return py::bool_(false);
+  if (s == "~" || s == "null") return py::none();
+  long long i = 0;
+  if (app::cfg::parseInt(s, i)) return py::int_(i);
+  double x = 0;
+  if (app::cfg::parseDouble(s, x)) return py::float_(x);
+  return py::str(s);
 }
 
-py::dict hybrid(const app::HybridConfig& h) {
-  py::dict d;
-  py::list axes;
-  for (int a = 0; a < control::kAxes; ++a)
-    if (h.force_axes[static_cast<std::size_t>(a)])
-      axes.append(control::kTaskAxisNames[static_cast<std::size_t>(a)]);
-  d["force_axes"] = axes;
-  d["to_force"] = h.to_force;
-  d["from_force"] = h.from_force;
-  d["switching"] = h.bidirectional ? "bidirectional" : "unidirectional";
-  d["release_ticks"] = h.release_ticks;
-  return d;
-}
-
-py::list events(const app::Scenario& sc) {
-  py::list out;
-  std::string running = sc.controller.type;
-  for (const app::Event& e : sc.events) {
+py::object toPython(const YAML::Node& n) {
+  if (n.IsMap()) {
     py::dict d;
-    d["t"] = e.t;
-    if (e.controller) {
-      running = e.controller->type;
-      py::dict c;
-      c["type"] = e.controller->type;
-      c["gains"] = gainsAsWritten(control::findStrategy(running), e.controller->gains);
-      d["controller"] = c;
-    }
-    if (!e.gains.empty()) d["gains"] = gainsAsWritten(control::findStrategy(running), e.gains);
-    if (e.bidirectional) d["bidirectional"] = *e.bidirectional;
-    if (e.thresholds) d["thresholds"] = listOf(*e.thresholds, 2);
-    if (e.zero_sensor) d["zero_sensor"] = true;
-    if (e.sensor_fault) d["sensor_fault"] = *e.sensor_fault;
-    if (e.resolver_fault) d["resolver_fault"] = *e.resolver_fault;
-    if (e.safety_stop) d["safety_stop"] = std::string(control::safetyReasonName(*e.safety_stop));
-    if (e.clear_stop) d["clear_stop"] = true;
-    out.append(d);
+    for (auto it = n.begin(); it != n.end(); ++it)
+      d[py::str(it->first.Scalar())] = toPython(it->second);
+    return d;
   }
-  return out;
+  if (n.IsSequence()) {
+    py::list l;
+    for (const YAML::Node& e : n) l.append(toPython(e));
+    return l;
+  }
+  if (n.IsScalar()) return scalarOf(n);
+  return py::none();
 }
 
 }  // namespace
 
 py::dict scenarioValues(const app::Scenario& sc) {
-  const int nj = sc.arm.joints();
-  py::dict d;
-  d["duration"] = sc.duration;
-  d["seed"] = sc.seed;
-  d["rates"] = py::dict(py::arg("control") = sc.rates.control, py::arg("sensor") = sc.rates.sensor,
-                        py::arg("joystick") = sc.rates.joystick,
-                        py::arg("interpolator") = sc.rates.interpolator,
-                        py::arg("physics") = sc.rates.physics);
-  d["arm"] = arm(sc);
-  d["actuator"] = py::dict(py::arg("torque_scale") = sc.actuator.torque_scale,
-                           py::arg("torque_limit") = listOf(sc.actuator.torque_limit),
-                           py::arg("friction") = listOf(sc.actuator.friction),
-                           py::arg("viscous") = listOf(sc.actuator.viscous));
-  d["sensor"] = py::dict(py::arg("noise") = sc.sensor.noise, py::arg("drop") = sc.sensor.drop,
-                         py::arg("torque_noise_arm") = sc.sensor.torque_noise_arm,
-                         py::arg("resolver_bits") = sc.sensor.resolver_bits);
-  d["surface"] =
-      py::dict(py::arg("type") = sc.surface.type, py::arg("stiffness") = sc.surface.stiffness,
-               py::arg("damping") = sc.surface.damping, py::arg("friction") = sc.surface.friction,
-               py::arg("position") = listOf(sc.surface.position, 3),
-               py::arg("size") = listOf(sc.surface.size, 3));
-  d["teleop"] = py::dict(
-      py::arg("max_speed") = sc.teleop.max_speed, py::arg("max_turn") = sc.teleop.max_turn,
-      py::arg("max_force") = sc.teleop.max_force, py::arg("max_torque") = sc.teleop.max_torque);
-  d["filters"] = py::dict(py::arg("velocity_window") = listOf(sc.filters.velocity_window, nj),
-                          py::arg("force_cutoff") = sc.filters.force_cutoff);
-  d["controller"] =
-      py::dict(py::arg("type") = sc.controller.type, py::arg("gains") = startGains(sc));
-  d["hybrid"] = hybrid(sc.hybrid);
-  d["safety"] =
-      py::dict(py::arg("max_force") = sc.safety.max_force,
-               py::arg("max_speed") = sc.safety.max_speed, py::arg("max_turn") = sc.safety.max_turn,
-               py::arg("joint_speed") = listOf(sc.safety.joint_speed),
-               py::arg("torque_rate") = sc.safety.torque_rate,
-               py::arg("overrun_limit") = sc.safety.overrun_limit);
-  d["log"] = py::dict(py::arg("memory_mb") = sc.log.memory_mb);
-  py::list input;
-  for (const app::InputEntry& e : sc.input)
-    input.append(py::dict(py::arg("t") = e.t, py::arg("axes") = listOf(e.axes, 6)));
-  d["input"] = input;
-  d["events"] = events(sc);
+  // Every key the scenario sets, through the key table's own writer (the one loop over its rows).
+  py::dict d = toPython(YAML::Load(app::scenarioYaml(sc, ""))).cast<py::dict>();
+  // What a run starts with where the file may leave it to the arm: every gain of the strategy
+  // (app::startParams), and the frames the loader chose.
+  py::dict controller = d.contains("controller") ? py::dict(d["controller"]) : py::dict();
+  controller["type"] = sc.controller.type;
+  controller["gains"] = startGains(sc);
+  d["controller"] = controller;
+  if (sc.arm.desc) {
+    py::dict arm = d.contains("arm") ? py::dict(d["arm"]) : py::dict();
+    arm["sensor_frame"] = sc.arm.desc->sensor_frame;
+    arm["tool_frame"] = sc.arm.desc->tool_frame;
+    d["arm"] = arm;
+  }
   return d;
 }
 

@@ -1,6 +1,6 @@
 // The accessor layer of forcelab.Scenario: a parsed scenario as one nested Python dict, key by
-// key (sc["controller.gains.Kfi"], sc.surface.stiffness). Kept in one place on purpose: when the
-// scenario key table binds every key to its member (issue 19), this becomes that table's loop.
+// key (sc["controller.gains.Kfi"], sc.surface.stiffness), read from the scenario key table's own
+// YAML writer (app::scenarioYaml), so every key the table has is here and no list is kept twice.
 #pragma once
 
 #include <pybind11/pybind11.h>
@@ -9,8 +9,7 @@
 
 namespace forcelab::python {
 
-/// Every key of `sc` as the parser left it, nested as the file nests it. Lists per joint are as
-/// parsed (empty: not given, the key's default rule applies; README "Scenario files"), except
+/// Every key of `sc` as app::scenarioYaml writes it, nested as the file nests it, except
 /// controller.gains: every gain of the strategy with the value a run starts with (the file's, or
 /// the default on this arm: app::startParams, as app::Simulation takes it). Events' gains are
 /// the changes the file writes.

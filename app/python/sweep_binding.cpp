@@ -62,19 +62,12 @@ py::list rowsOf(const app::sweep::Results& res) {
 
 py::list sweep(const std::string& spec_path, const std::vector<std::string>& sets, int jobs,
                const py::object& progress, double progress_period) {
-  std::vector<app::Override> fixed;
-  for (const std::string& s : sets) {
-    app::Override ov;
-    app::ConfigError ce;
-    if (!app::parseOverride(s, ov, ce)) throw InputError(ce, spec_path);
-    fixed.push_back(ov);
-  }
   std::optional<app::sweep::Prepared> prep;
   {
     py::gil_scoped_release released;
     app::ConfigError ce;
     const std::string path = resolveInputPath(spec_path, "sweeps");
-    prep = app::sweep::prepareSweep(path, std::move(fixed), assetDir(), ce);
+    prep = app::sweep::prepareSweep(path, sets, assetDir(), ce);
     if (!prep) throw InputError(ce, ce.file.rfind("--set ", 0) == 0 ? path : ce.file);
   }
   const app::sweep::Runner runner(prep->spec, prep->base_text, assetDir(), prep->metric_axes);

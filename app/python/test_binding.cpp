@@ -15,12 +15,8 @@ py::list test(const std::vector<std::string>& paths, const std::vector<std::stri
               bool keep_events, int jobs, const std::string& filter, const std::string& out,
               bool keep_logs) {
   app::TestOptions o;
-  for (const std::string& s : sets) {
-    app::Override ov;
-    app::ConfigError ce;
-    if (!app::parseOverride(s, ov, ce)) throw InputError(ce, "");
-    o.parse.overrides.push_back(ov);
-  }
+  if (app::ConfigError ce; !app::addOverrides(o.parse.overrides, sets, ce))
+    throw InputError(ce, "");
   o.parse.keep_events = keep_events;
   o.out = out;
   o.keep_logs = keep_logs;
@@ -46,8 +42,13 @@ py::list test(const std::vector<std::string>& paths, const std::vector<std::stri
   o.cancel = &cancel;
   std::vector<app::TestResult> results;
   bool complete = false;
+  std::string pool_err;
   runInterruptible(
-      [&] { complete = app::runTestSuite(files.tests, jobs, o, results, {}, {}, kPollS); }, cancel);
+      [&] {
+        complete = app::runTestSuite(files.tests, jobs, o, results, {}, {}, kPollS, pool_err);
+      },
+      cancel);
+  if (!pool_err.empty()) throw std::runtime_error(pool_err);  // not one worker thread started
   if (!complete) {
     // Stopped by the program's own stop flag (SIGTERM through app::stop_signals).
     PyErr_SetNone(PyExc_KeyboardInterrupt);

@@ -45,18 +45,6 @@ class Simulation::SessionInput final : public InputSource {
 
 namespace {
 
-physics::SurfaceSpec surfaceSpec(const SurfaceConfig& s) {
-  physics::SurfaceSpec p;
-  p.kind =
-      s.type == "wall" ? physics::SurfaceSpec::Kind::kWall : physics::SurfaceSpec::Kind::kTable;
-  p.stiffness = s.stiffness;
-  p.damping = s.damping;
-  p.friction = s.friction;
-  p.position = s.position;
-  p.size = s.size;
-  return p;
-}
-
 std::string gainList(const control::StrategyInfo& info) {
   std::string s;
   for (const auto& p : info.params) {
@@ -124,7 +112,9 @@ control::ParamValues startParams(const Scenario& sc, int joints, const control::
   control::ParamValues p = control::defaultParams(info, joints, &joint_inertia);
   for (std::size_t i = 0; i < info.params.size(); ++i) {
     const auto& spec = info.params[i];
-    if (spec.default_from == "filters.force_cutoff") p.v[i].setConstant(sc.filters.force_cutoff);
+    if (spec.default_from.empty()) continue;
+    if (const std::optional<double> d = scenarioNumber(sc, spec.default_from))
+      p.v[i].setConstant(*d);
   }
   for (const auto& [name, value] : gains) {
     const int i = control::paramIndex(info, name);
@@ -140,8 +130,9 @@ control::ParamValues Simulation::paramsFor(
 }
 
 std::unique_ptr<control::Strategy> Simulation::makeStrategy(const control::StrategyInfo& info,
-                                                            const control::ParamValues& p) const {
-  return control::makeStrategy(info, p, model_);
+                                                            const control::ParamValues& p,
+                                                            std::string& err) const {
+  return control::makeStrategy(info, p, model_, err);
 }
 
 const std::string& Simulation::activeController() const {
@@ -199,16 +190,14 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   physics::WorldConfig wc;
   wc.arm = *sim->arm_;
   wc.q0 = sc.arm.q0;
-  wc.surface = surfaceSpec(sc.surface);
-  wc.actuator.torque_scale = sc.actuator.torque_scale;
+  wc.surface = sc.surface;
+  wc.actuator = sc.actuator;
   wc.actuator.torque_limit.resize(nj);
   for (int j = 0; j < nj; ++j) {
     const double given = j < sc.actuator.torque_limit.size() ? sc.actuator.torque_limit[j] : -1;
     wc.actuator.torque_limit[j] =
         given > 0 ? given : sim->arm_->joints[static_cast<std::size_t>(j)].effort;
   }
-  wc.actuator.coulomb = sc.actuator.friction;
-  wc.actuator.viscous = sc.actuator.viscous;
   wc.sensor.rate = sc.rates.sensor;
   wc.sensor.force_noise = sc.sensor.noise;
   wc.sensor.torque_noise = sc.sensor.noise * sc.sensor.torque_noise_arm;
@@ -222,33 +211,24 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   }
   sim->world_to_task_ = physics::taskFrame(wc.surface);
 
-  // The controller side.
+  // The controller side: the scenario holds the stack's own settings.
   control::StackConfig cfg;
   cfg.control_rate = sc.rates.control;
   cfg.interpolator_rate = sc.rates.interpolator;
   cfg.joystick_rate = sc.rates.joystick;
-  cfg.velocity_window = sc.filters.velocity_window;
-  cfg.force_cutoff = sc.filters.force_cutoff;
-  cfg.force_axes = sc.hybrid.force_axes;
-  cfg.to_force = sc.hybrid.to_force;
-  cfg.from_force = sc.hybrid.from_force;
-  cfg.bidirectional = sc.hybrid.bidirectional;
-  cfg.release_ticks = sc.hybrid.release_ticks;
+  cfg.filters = sc.filters;
+  cfg.hybrid = sc.hybrid;
   cfg.drop = sc.sensor.drop;
-  cfg.teleop = {sc.teleop.max_speed, sc.teleop.max_turn, sc.teleop.max_force, sc.teleop.max_torque};
+  cfg.teleop = sc.teleop;
+  cfg.safety = sc.safety.limits;  // joint_speed empty: the URDF's velocity limits
   cfg.safety.torque_limit = wc.actuator.torque_limit;
-  cfg.safety.max_force = sc.safety.max_force;
-  cfg.safety.max_speed = sc.safety.max_speed;
-  cfg.safety.torque_rate = sc.safety.torque_rate;
-  cfg.safety.max_turn = sc.safety.max_turn;
-  cfg.safety.joint_speed = sc.safety.joint_speed;  // empty: the URDF's velocity limits
   cfg.safety.sensor_rate = sc.rates.sensor;
   cfg.world_to_task = sim->world_to_task_;
   cfg.axes = reachableAxes(sim->model_, sc.arm.q0, sim->world_to_task_.linear().transpose(),
                            sc.hybrid.force_axes);
   if (cfg.axes != control::kAllAxes) sim->notices_.push_back(axesNotice(nj, cfg.axes));
   if (std::string e = sim->stack_.configure(&sim->model_, cfg); !e.empty()) {
-    return invalid("rates", 0, e);
+    return invalid("", 0, "the controller cannot be configured: " + e);
   }
 
   for (const auto& s : control::strategies()) sim->log_.controller_names.emplace_back(s.type);
@@ -260,9 +240,12 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
                      "not a gain of " + std::string(info->type) + "; allowed: " + gainList(*info));
   }
   const control::ParamValues p = sim->paramsFor(*info, sc.controller.gains);
+  std::string why;
+  std::unique_ptr<control::Strategy> first = sim->makeStrategy(*info, p, why);
+  if (!first) return invalid("controller.gains", sc.controller.line, why);
   sim->type_ = control::strategyIndex(info->type);
   sim->used_[static_cast<std::size_t>(sim->type_)] = true;
-  sim->stack_.swapStrategy(sim->makeStrategy(*info, p), info, p);
+  sim->stack_.swapStrategy(std::move(first), info, p);
 
   // Events: every strategy they switch to is built and configured now, outside the cycle.
   const control::StrategyInfo* cur = info;
@@ -276,8 +259,10 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
       const control::StrategyInfo* ni = control::findStrategy(ev.controller->type);
       if (ni == nullptr) return invalid(key + ".controller.type", ev.line, "unknown strategy");
       const control::ParamValues np = sim->paramsFor(*ni, ev.controller->gains);
+      std::unique_ptr<control::Strategy> made = sim->makeStrategy(*ni, np, why);
+      if (!made) return invalid(key + ".controller.gains", ev.line, why);
       act::Switch sw;
-      sw.strategy = sim->makeStrategy(*ni, np).release();
+      sw.strategy = made.release();
       sw.type = control::strategyIndex(ni->type);
       sw.params = np;
       pe.actions.emplace_back(sw);
@@ -485,7 +470,10 @@ bool Simulation::apply(act::Action& a) noexcept {
               break;
             }
           }
-          stack_.setParams(x.params);
+          if (!stack_.setParams(x.params)) {  // not valid for the law (refused by the stack)
+            ok = false;
+            return;
+          }
         } else if constexpr (std::is_same_v<T, act::Bidirectional>) {
           stack_.setBidirectional(x.on);
           arg = x.on ? 1 : 0;

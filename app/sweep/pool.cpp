@@ -5,6 +5,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -18,7 +20,8 @@ int workerCount(int jobs) {
 }
 
 bool runPool(std::size_t n, int jobs, const std::function<bool(std::size_t)>& job,
-             const std::function<void(const PoolStatus&)>& tick, double period_s) {
+             const std::function<void(const PoolStatus&)>& tick, double period_s, std::string& err,
+             const std::function<void(const std::string&)>& notice) {
   std::atomic<std::size_t> next{0}, done{0}, running{0};
   std::atomic<bool> stopped{false};
   std::mutex mu;
@@ -56,7 +59,23 @@ bool runPool(std::size_t n, int jobs, const std::function<bool(std::size_t)>& jo
   };
   std::vector<std::thread> threads;
   threads.reserve(static_cast<std::size_t>(threads_n));
-  for (int i = 0; i < threads_n; ++i) threads.emplace_back(worker);
+  std::string why;
+  for (int i = 0; i < threads_n; ++i) {
+    try {
+      threads.emplace_back(worker);
+    } catch (const std::system_error& e) {
+      why = e.what();  // EAGAIN: the process or user may not have more threads
+      break;
+    }
+  }
+  if (threads.empty()) {
+    err = "cannot start a worker thread (" + why +
+          "): the process may start no more threads (ulimit -u, a container's pid limit)";
+    return false;
+  }
+  if (static_cast<int>(threads.size()) < threads_n && notice)
+    notice("started " + std::to_string(threads.size()) + " of " + std::to_string(threads_n) +
+           " worker threads (" + why + "); the jobs run on those");
   {
     std::unique_lock<std::mutex> lock(mu);
     while (true) {

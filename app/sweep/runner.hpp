@@ -37,6 +37,8 @@ struct RunOptions {
   std::size_t shard = 0, shards = 1;  // run the points whose index mod shards is shard
   std::string logs_dir;               // non-empty: write each run's log there as INDEX.csv
   std::function<void(const Progress&)> progress;  // called on the calling thread
+  /// Called on the calling thread with a line to tell the user (fewer workers than asked).
+  std::function<void(const std::string&)> notice;
   double progress_period_s = 0.5;
   /// A stop of the caller's own besides SIGINT/SIGTERM (the Python module's Ctrl-C): when set,
   /// the workers stop within a cycle of their runs, as on a stop signal. nullptr: none.
@@ -55,7 +57,9 @@ class Runner {
                                 const std::atomic<bool>* cancel = nullptr) const;
   /// The points of the shard, spread over the workers; results in index order. False when it
   /// stopped early: SIGINT or SIGTERM arrived (app::stop_signals) or opt.cancel was set (`err`
-  /// empty both), or a log could not be written (`err`).
+  /// empty both), or a log could not be written, or not one worker thread could be started
+  /// (`err`). When only some could (a process limit: ulimit -u, a container's or Slurm's pid
+  /// limit) the sweep runs on those, and `opt.notice` says so.
   bool runAll(const RunOptions& opt, std::vector<PointResult>& results, std::string& err) const;
 
   [[nodiscard]] const std::vector<int>& metricAxes() const { return metric_axes_; }

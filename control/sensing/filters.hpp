@@ -9,6 +9,12 @@
 
 namespace forcelab::control {
 
+/// The sensing filters' configuration (a scenario's `filters` keys), with its defaults.
+struct FilterSettings {
+  std::array<int, kMaxJoints> velocity_window = {5, 5, 5, 3, 3, 3, 3};  // n of eq. 27, per joint
+  double force_cutoff = 10;  // a of eq. 5/6, rad/s: Filter_Forc's pole (unless the law has one)
+};
+
 /// Joint velocity by n-cycle position differencing (paper eq. 27): v = (p(t) - p(t - nT)) / (nT),
 /// with n chosen per joint. The signal lags the true velocity by about n T / 2. The history is a
 /// ring of the longest window's length, sized by configure() (which may allocate); update()
@@ -16,7 +22,8 @@ namespace forcelab::control {
 class VelocityAverager {
  public:
   static constexpr int kMaxWindow = 2000;
-  /// `n` per joint (its size is the joint count), clamped to [1, kMaxWindow]; `dt` the period.
+  /// `n` per joint (the first `joints` are used: ControlStack::configure checks them against
+  /// [1, kMaxWindow]; they are clamped into it all the same); `dt` the period.
   void configure(const std::array<int, kMaxJoints>& n, int joints, double dt) {
     nj_ = joints;
     int longest = 1;
@@ -60,7 +67,7 @@ class VelocityAverager {
     return hist_[static_cast<std::size_t>(k) * kMaxJoints + static_cast<std::size_t>(j)];
   }
   std::vector<double> hist_;  // len_ rows of kMaxJoints angles
-  std::array<int, kMaxJoints> n_{5, 5, 5, 3, 3, 3, 3};
+  std::array<int, kMaxJoints> n_ = FilterSettings{}.velocity_window;
   int nj_ = 0, len_ = 1;
   double dt_ = 1.0 / 300;
   int count_ = 0, head_ = 0;

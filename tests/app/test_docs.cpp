@@ -122,7 +122,7 @@ TEST(Docs, ReadmeSaysWhatTestShRunsWhere) {
   const std::string ci = section(readme(), "Tests and CI");
   ASSERT_FALSE(ci.empty());
   const auto excluded = suitesOf(script, "-E");
-  EXPECT_EQ(excluded.size(), 9u);
+  EXPECT_EQ(excluded.size(), 10u);
   const auto asan = ci.find("AddressSanitizer");
   const auto tsan = ci.find("ThreadSanitizer");
   ASSERT_NE(asan, std::string::npos);
@@ -133,8 +133,8 @@ TEST(Docs, ReadmeSaysWhatTestShRunsWhere) {
   }
   for (const auto& s : suitesOf(script, "-R"))
     EXPECT_NE(ci.find("`" + s + "`", tsan), std::string::npos) << s << " (run under TSan)";
-  EXPECT_NE(ci.find("for 60 s (`FUZZ_SECONDS`)"), std::string::npos);
-  EXPECT_NE(script.find("FUZZ_SECONDS=${FUZZ_SECONDS:-60}"), std::string::npos);
+  EXPECT_NE(ci.find("for 30 s (`FUZZ_SECONDS`)"), std::string::npos);
+  EXPECT_NE(script.find("FUZZ_SECONDS=${FUZZ_SECONDS:-30}"), std::string::npos);
 }
 
 }  // namespace

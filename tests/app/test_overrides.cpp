@@ -80,8 +80,8 @@ TEST(Overrides, ScalarKeysListsAndNewKeys) {
       ok(kBase, {"surface.stiffness=1e5", "surface.damping=5", "safety.max_force=80",
                  "duration=1.5", "arm.q0=[0, -0.3, 1.2, 0, 0.7, 0]", "hybrid.force_axes=[z, x]"});
   EXPECT_EQ(s.surface.stiffness, 1e5);
-  EXPECT_EQ(s.surface.damping, 5);    // a key the file does not have
-  EXPECT_EQ(s.safety.max_force, 80);  // a section the file does not have
+  EXPECT_EQ(s.surface.damping, 5);           // a key the file does not have
+  EXPECT_EQ(s.safety.limits.max_force, 80);  // a section the file does not have
   EXPECT_EQ(s.duration, 1.5);
   EXPECT_EQ(s.arm.q0[2], 1.2);
   EXPECT_TRUE(s.hybrid.force_axes[0]);
@@ -115,8 +115,8 @@ TEST(Overrides, IndexIntoADefaultListFillsTheRestFromTheDefault) {
                              "filters.velocity_window[1]=9", "surface.position[2]=0.25"});
   EXPECT_EQ(t.actuator.torque_limit[0], 250);
   EXPECT_EQ(t.actuator.torque_limit[1], t.arm.desc->joints[1].effort);
-  EXPECT_EQ(t.actuator.friction[5], 0.2);
-  EXPECT_EQ(t.actuator.friction[0], 0);
+  EXPECT_EQ(t.actuator.coulomb[5], 0.2);
+  EXPECT_EQ(t.actuator.coulomb[0], 0);
   EXPECT_EQ(t.filters.velocity_window[1], 9);
   EXPECT_EQ(t.filters.velocity_window[0], 5);
   EXPECT_EQ(t.surface.position[2], 0.25);
@@ -134,8 +134,8 @@ TEST(Overrides, IndexIntoAScalarFollowsTheScalarRule) {
   EXPECT_EQ(gain(s, "Kv", 5), 0.1);
   // A per-joint scalar fills every joint.
   const Scenario f = ok("actuator: {friction: 0.5}\n", {"actuator.friction[1]=0"});
-  EXPECT_EQ(f.actuator.friction[0], 0.5);
-  EXPECT_EQ(f.actuator.friction[1], 0);
+  EXPECT_EQ(f.actuator.coulomb[0], 0.5);
+  EXPECT_EQ(f.actuator.coulomb[1], 0);
 }
 
 TEST(Overrides, EventKeys) {
@@ -281,6 +281,49 @@ TEST(Overrides, ProgramRejectsABadOverrideWithOneLineAndWritesNothing) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir.file("o"))) << set;
   }
+}
+
+// Issue 21's minor cases: an index is decimal, so arm.q0[00] is arm.q0[0], and one key given twice
+// is an error as in a file (it was two accepted overrides of one element); a long argument is
+// quoted shortened (a 130 KB --set was echoed whole).
+TEST(Overrides, AKeyIsGivenOnceWhateverItsIndexLooksLike) {
+  Override a, b;
+  ConfigError e;
+  ASSERT_TRUE(parseOverride("arm.q0[0]=1", a, e)) << e.str();
+  ASSERT_TRUE(parseOverride("arm.q0[00]=2", b, e)) << e.str();
+  EXPECT_EQ(b.key, "arm.q0[0]");
+  std::vector<Override> list;
+  EXPECT_TRUE(forcelab::app::addOverride(list, a, e)) << e.str();
+  EXPECT_FALSE(forcelab::app::addOverride(list, b, e));
+  EXPECT_EQ(e.str(),
+            "--set arm.q0[00]=2: key 'arm.q0[0]': found a second override of the key (also --set "
+            "arm.q0[0]=1); allowed each key once");
+  EXPECT_EQ(list.size(), 1u);
+  for (const char* k : {"arm.q0[-1]=1", "arm.q0[+1]=1", "arm.q0[ 1]=1"}) {
+    EXPECT_FALSE(parseOverride(k, a, e)) << k;
+    EXPECT_NE(e.message.find("malformed key"), std::string::npos) << e.str();
+  }
+  // Through the program: exit 2, one line, nothing written.
+  ft::TempDir dir("forcelab-set-twice");
+  const auto r = ft::runForcelab("--headless --scenario '" + ft::assetDir() +
+                                 "/scenarios/default.yaml' --out '" + dir.file("o") +
+                                 "' --set 'arm.q0[0]=0.1' --set 'arm.q0[00]=0.2'");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(
+      r.err.rfind("forcelab: --set arm.q0[00]=0.2: key 'arm.q0[0]': found a second override", 0),
+      0u)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("o")));
+}
+
+TEST(Overrides, ALongArgumentIsQuotedShortened) {
+  const std::string value(130000, '1');
+  ScenarioError err;
+  EXPECT_FALSE(parse(kBase, {"surface.stiffness=" + value}, err));
+  const std::string m = err.str();
+  EXPECT_LT(m.size(), 400u) << m.substr(0, 400);
+  EXPECT_EQ(m.rfind("--set surface.stiffness=111", 0), 0u) << m.substr(0, 200);
+  EXPECT_NE(m.find("...: key 'surface.stiffness': found "), std::string::npos) << m.substr(0, 400);
 }
 
 }  // namespace

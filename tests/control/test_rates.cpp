@@ -20,6 +20,7 @@ std::uint64_t ticksInOneSecond(double rate) {
   const ArmModel model = control::buildModel(ddArmDescription());
   control::StackConfig cfg;
   cfg.control_rate = rate;
+  cfg.safety.torque_limit = model.torque_limit;  // configure refuses a missing limit
   control::ControlStack stack;
   EXPECT_EQ(stack.configure(&model, cfg), "");
   stack.start(0, ddArmQ0(), nullptr);
@@ -48,7 +49,7 @@ TEST(Rates, TheResolverWatchdogWaitsTheSameTimeAtAnyControlRate) {
     control::SafetyFilter f;
     control::SafetyLimits lim;
     lim.torque_limit = VecJ::Constant(6, 1000);
-    f.configure(&model, lim, 1.0 / rate);
+    ASSERT_EQ(f.configure(&model, lim, 1.0 / rate), "");
     const VecJ g = VecJ::Zero(6);
     f.reset(g);
     control::SafetyInput in{VecJ::Zero(6), VecJ::Zero(6), Vec6::Zero(), Vec6::Zero()};

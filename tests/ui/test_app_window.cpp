@@ -269,8 +269,12 @@ TEST(AppWindow, ARecordedSessionReplaysHeadlessByteForByte) {
   for (const char* k :
        {"controller: {type: impact", "gains: {", "zero_sensor: true", "bidirectional: false"})
     EXPECT_NE(rec.find(k), std::string::npos) << k;
-  auto replay = ft::runForcelab("--headless --scenario '" + d.file("rec.yaml") + "' --out '" +
-                                d.file("replay") + "'");
+  // The source scenario's checks go along into the recording (the replay gives the live session's
+  // verdict); they were written for the scenario's scripted trigger, not this script's, so the
+  // byte comparison drops them.
+  EXPECT_NE(rec.find("expect:"), std::string::npos);
+  auto replay = ft::runForcelab("--headless --no-expect --scenario '" + d.file("rec.yaml") +
+                                "' --out '" + d.file("replay") + "'");
   ASSERT_EQ(replay.status, 0) << replay.err;
   const std::string a = ft::readText(d.file("live/log.csv"));
   const std::string b = ft::readText(d.file("replay/log.csv"));
