@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include <filesystem>
+#include <vector>
 
 #include "app/config/overrides.hpp"
 #include "app/python/binding.hpp"
@@ -61,7 +62,14 @@ std::shared_ptr<const ScenarioHandle> withOverrides(const ScenarioHandle& base,
   h.text = base.text;
   h.options = base.options;
   h.options.keep_events = keep_events;
-  addOverrides(h.options, sets, h.path);
+  // A copy's override of a key the original already overrides replaces it (applied after it);
+  // within one call a key given twice is refused, as on the command line.
+  app::ParseOptions more;
+  addOverrides(more, sets, h.path);
+  std::vector<app::Override>& list = h.options.overrides;
+  for (const app::Override& o : more.overrides)
+    std::erase_if(list, [&](const app::Override& b) { return b.key == o.key; });
+  list.insert(list.end(), more.overrides.begin(), more.overrides.end());
   return parse(std::move(h));
 }
 
