@@ -7,11 +7,12 @@
 #   docs/sweep_impact_kfp_stiffness.png            assets/sweeps/impact_kfp_stiffness.yaml
 #   docs/sweep_proportional_kfp_torque_scale.png   assets/sweeps/proportional_kfp_torque_scale.yaml
 #   docs/rate_ladder.png, docs/rate_ladder_panda.png  the 10 N press at 300 Hz to 20 kHz (ladder)
+#   docs/python_press.png                          app/python/examples/press.py (the module)
 # The runs go to out/figures (results.csv, logs, the sweeps' timings); each sweep prints its time.
 #
 #   scripts/figures.sh [BUILD_DIR] [NAME...]   (default: build, every figure; NAME: screenshot,
 #                                               compare, replay, a sweep's name, e.g.
-#                                               integral_kfi_kv, or ladder)
+#                                               integral_kfi_kv, ladder or python)
 # JOBS sets the sweeps' --jobs (default 2). Needs BUILD_DIR/bin/forcelab (the Release build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,7 +24,7 @@ JOBS=${JOBS:-2}
 out=out/figures
 names=("$@")
 [ ${#names[@]} -gt 0 ] || names=(screenshot compare replay integral_kfi_kv impact_kfp_stiffness
-  proportional_kfp_torque_scale ladder)
+  proportional_kfp_torque_scale ladder python)
 mkdir -p "$out" docs
 
 for name in "${names[@]}"; do
@@ -42,6 +43,10 @@ for name in "${names[@]}"; do
     "$forcelab" compare "$out/integral" "$out/proportional" "$out/impact" --out "$out/compare"
     cp "$out/compare/compare.png" docs/compare_presses.png
     echo "figures: docs/compare_presses.png"
+  elif [ "$name" = python ]; then
+    # The README's Python example, on Debian's python3 with the module this build made.
+    PYTHONPATH="$build/python" /usr/bin/python3 app/python/examples/press.py docs/python_press.png
+    echo "figures: docs/python_press.png"
   elif [ "$name" = ladder ]; then
     # The paper's argument made measurable (tests/app/test_rate_ladder.cpp checks the same runs):
     # the shipped 10 N press at rising control rates, physics at max(3 kHz, rate); one line per

@@ -10,6 +10,7 @@ PACKAGES=(
   liburdfdom-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libmujoco-dev
   xvfb xauth libgl1-mesa-dri libglx-mesa0 python3-junitparser xdotool x11-utils
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-pandas python3-matplotlib mypy
   munge slurmctld slurmd slurm-client
 )
 missing=()

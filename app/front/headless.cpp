@@ -14,6 +14,7 @@
 #include "app/output/run_outputs.hpp"
 #include "app/runtime/live_session.hpp"
 #include "app/runtime/rt.hpp"
+#include "app/runtime/run_fast.hpp"
 #include "app/runtime/simulation.hpp"
 
 namespace forcelab::app {
@@ -46,21 +47,18 @@ void runFast(Simulation& sim, bool progress) {
   auto next = t0 + std::chrono::seconds(1);
   bool drawn = false;
   const double rate = sim.scenario().rates.control;
-  while (!sim.finished() && !stop_signals::requested()) {
-    const auto c0 = Clock::now();
-    sim.cycle();
-    const auto c1 = Clock::now();
-    sim.recordCycleTime(std::chrono::duration<double, std::micro>(c1 - c0).count());
-    if (progress && (sim.cycleIndex() & 255) == 0 && c1 >= next) {
-      const double wall = std::chrono::duration<double>(c1 - t0).count();
-      const double simulated = static_cast<double>(sim.cycleIndex()) / rate;
-      std::fprintf(stderr, "\r\033[Kforcelab: %.1f of %.1f s simulated, %.3gx real time", simulated,
-                   sim.scenario().duration, simulated / wall);
-      std::fflush(stderr);
-      drawn = true;
-      next = c1 + std::chrono::milliseconds(250);
-    }
-  }
+  auto line = [&] {
+    const auto now = Clock::now();
+    if (now < next) return;
+    const double wall = std::chrono::duration<double>(now - t0).count();
+    const double simulated = static_cast<double>(sim.cycleIndex()) / rate;
+    std::fprintf(stderr, "\r\033[Kforcelab: %.1f of %.1f s simulated, %.3gx real time", simulated,
+                 sim.scenario().duration, simulated / wall);
+    std::fflush(stderr);
+    drawn = true;
+    next = now + std::chrono::milliseconds(250);
+  };
+  app::runFast(sim, nullptr, progress ? std::function<void()>(line) : std::function<void()>());
   if (drawn) {
     std::fputs("\r\033[K", stderr);
     std::fflush(stderr);

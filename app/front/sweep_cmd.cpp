@@ -22,6 +22,7 @@
 #include "app/output/atomic_file.hpp"
 #include "app/output/run_outputs.hpp"
 #include "app/runtime/rt.hpp"
+#include "app/sweep/prepare.hpp"
 #include "app/sweep/results.hpp"
 #include "app/sweep/runner.hpp"
 #include "app/sweep/shard.hpp"
@@ -165,53 +166,20 @@ struct ProgressPrinter {
   }
 };
 
-/// A spec read for running: the spec, the base scenario's text and its metric axes.
-struct Loaded {
-  std::optional<sweep::Spec> spec;
-  std::string base_text;
-  std::vector<int> metric_axes;
-};
-
 /// The spec, its base scenario (valid with the fixed overrides: it sizes the metric columns) and
-/// its axes (each must have a value the scenario accepts). 0, or the exit status already reported.
-int loadSweep(const cli::Args& a, Loaded& l) {
+/// its axes (each must have a value the scenario accepts): sweep::prepareSweep, shared with the
+/// Python module. 0, or the exit status already reported.
+int loadSweep(const cli::Args& a, std::optional<sweep::Prepared>& l) {
   ConfigError ce;
-  l.spec = sweep::parseSpec(a.positional().front(), FORCELAB_ASSET_DIR, ce);
-  if (!l.spec) return cli::invalid(a, ce.str());
-  if (!addOverrides(l.spec->fixed, a.values("--set"), ce)) return cli::invalid(a, ce.str());
-  std::optional<std::string> text =
-      readConfigFile(l.spec->scenario_path, kMaxScenarioBytes, "scenario", ce);
-  if (!text) return cli::invalid(a, ce.str());
-  l.base_text = std::move(*text);
-  ScenarioError se;
-  ParseOptions fixed;
-  fixed.overrides = l.spec->fixed;
-  // The points read their expectations only when the sweep classifies by them (Runner::run).
-  if (!l.spec->by_expectations) fixed.overrides.push_back(dropExpectations());
-  auto base = parseScenarioText(l.base_text, l.spec->scenario_path, FORCELAB_ASSET_DIR, se, fixed);
-  if (!base) return cli::invalid(a, se.str());
-  if (l.spec->by_expectations && base->expect.empty()) {
-    ConfigError ae;
-    ae.file = l.spec->file;
-    ae.line = l.spec->classify_line;
-    ae.key = "classify";
-    ae.message = "found expectations, but the base scenario " + l.spec->scenario_path +
-                 " has no expect: block; allowed metrics, or a base scenario with expectations";
-    return cli::invalid(a, ae.str());
-  }
-  l.spec->expectations = base->expect.size();
-  for (int ax = 0; ax < control::kAxes; ++ax)
-    if (base->hybrid.force_axes[static_cast<std::size_t>(ax)]) l.metric_axes.push_back(ax);
-  if (const std::optional<ConfigError> bad =
-          sweep::axisNoneAccepts(*l.spec, l.base_text, FORCELAB_ASSET_DIR))
-    return cli::invalid(a, bad->str());
+  l = sweep::prepareSweep(a.positional().front(), a.values("--set"), FORCELAB_ASSET_DIR, ce);
   if (stop_signals::requested()) return cli::failure(a, interruptedWhile("checking the axes"));
+  if (!l) return cli::invalid(a, ce.str());
   return 0;
 }
 
 /// Runs the points; 0, or the exit status already reported (an interrupt, a log not written, no
 /// worker thread).
-int runPoints(const cli::Args& a, const Loaded& l, const std::string& out,
+int runPoints(const cli::Args& a, const sweep::Prepared& l, const std::string& out,
               std::vector<sweep::PointResult>& results) {
   sweep::RunOptions ro;
   if (a.has("--jobs")) ro.jobs = std::stoi(a.value("--jobs"));
@@ -225,10 +193,10 @@ int runPoints(const cli::Args& a, const Loaded& l, const std::string& out,
       return cli::invalid(a, "--keep-logs: cannot create " + ro.logs_dir + ": " + ec.message());
   }
   ProgressPrinter printer;
-  printer.by_expectations = l.spec->by_expectations;
+  printer.by_expectations = l.spec.by_expectations;
   ro.progress = [&printer](const sweep::Progress& p) { printer(p); };
   ro.notice = [&a](const std::string& n) { cli::say(a, "note: " + n); };
-  const sweep::Runner runner(*l.spec, l.base_text, FORCELAB_ASSET_DIR, l.metric_axes);
+  const sweep::Runner runner(l.spec, l.base_text, FORCELAB_ASSET_DIR, l.metric_axes);
   std::string err;
   if (runner.runAll(ro, results, err)) return 0;  // SIGINT/SIGTERM: the program's handler
   if (!stop_signals::requested()) return cli::failure(a, err);
@@ -248,16 +216,16 @@ int runPoints(const cli::Args& a, const Loaded& l, const std::string& out,
 }
 
 /// A shard's two files.
-int writeShard(const cli::Args& a, const Loaded& l, const std::vector<sweep::PointResult>& results,
-               const std::string& out) {
+int writeShard(const cli::Args& a, const sweep::Prepared& l,
+               const std::vector<sweep::PointResult>& results, const std::string& out) {
   const auto [shard, shards] = *sweep::parseShardArg(a.value("--shard"));
-  std::string text = "index," + sweep::resultsHeader(*l.spec, l.metric_axes);
+  std::string text = "index," + sweep::resultsHeader(l.spec, l.metric_axes);
   for (const auto& r : results) text += std::to_string(r.index) + "," + r.row;
   std::string err;
   if (!makeOutputDir(out, err, kShardFiles)) return cli::failure(a, err);
   if (!writeFileAtomic(out + "/shard.csv", text, err) ||
       !writeFileAtomic(out + "/shard.json",
-                       sweep::shardJson(shard, shards, sweep::sweepJson(*l.spec)), err))
+                       sweep::shardJson(shard, shards, sweep::sweepJson(l.spec)), err))
     return cli::failure(a, err);
   return 0;
 }
@@ -268,10 +236,11 @@ int runSweep(const cli::Args& a) {
     return cli::invalid(a,
                         "found no --out DIR; allowed forcelab sweep SPEC.yaml --out DIR (or "
                         "--points) (see forcelab sweep --help)");
-  Loaded l;
-  if (const int rc = loadSweep(a, l); rc != 0) return rc;
+  std::optional<sweep::Prepared> prep;
+  if (const int rc = loadSweep(a, prep); rc != 0) return rc;
+  const sweep::Prepared& l = *prep;
   if (points_only) {
-    std::printf("%zu\n", l.spec->points());
+    std::printf("%zu\n", l.spec.points());
     return 0;
   }
   const std::string out = a.value("--out");
@@ -281,14 +250,14 @@ int runSweep(const cli::Args& a) {
   std::vector<sweep::PointResult> results;
   if (const int rc = runPoints(a, l, out, results); rc != 0) return rc;
   if (sharded) return writeShard(a, l, results, out);
-  std::string text = sweep::resultsHeader(*l.spec, l.metric_axes);
+  std::string text = sweep::resultsHeader(l.spec, l.metric_axes);
   for (const auto& r : results) text += r.row;
   sweep::Results parsed;
   if (!sweep::parseResults(text, out + "/results.csv", parsed, err)) {
     if (stop_signals::requested()) return cli::failure(a, interruptedWhile("writing the results"));
     return cli::failure(a, "internal: " + err);
   }
-  return writeWhole(a, *l.spec, sweep::sweepJson(*l.spec), text, parsed, out);
+  return writeWhole(a, l.spec, sweep::sweepJson(l.spec), text, parsed, out);
 }
 
 int runMerge(const cli::Args& a) {

@@ -50,13 +50,17 @@ void row(std::string& out, const LogRow& r, int joints,
   out += ',';
   if (r.safety != 0) out += control::safetyReasonName(static_cast<control::SafetyReason>(r.safety));
   out += ',';
-  // The `event` column: "switch:impact", "gains:Kfi", "zero_sensor"... (control's event table).
-  control::act::appendLogText(out, static_cast<control::act::Event>(r.event), r.event_arg,
-                              r.controller);
+  appendEventName(out, r);
   out += '\n';
 }
 
 }  // namespace
+
+void appendEventName(std::string& out, const LogRow& r) {
+  // The `event` column: "switch:impact", "gains:Kfi", "zero_sensor"... (control's event table).
+  control::act::appendLogText(out, static_cast<control::act::Event>(r.event), r.event_arg,
+                              r.controller);
+}
 
 std::string logHeader(int joints) {
   std::string h = "t";

@@ -19,6 +19,34 @@
 
 namespace forcelab::app {
 
+namespace {
+
+/// summary.json's `expectations`: each check with its line, text, state, pass and measured value.
+nlohmann::ordered_json expectationList(const std::vector<ExpectResult>& results) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const ExpectResult& r : results) {
+    nlohmann::ordered_json e;
+    e["line"] = r.line;
+    e["text"] = r.text;
+    e["state"] = std::string(stateName(r.state));
+    e["pass"] = r.state == ExpectState::kPending
+                    ? nlohmann::ordered_json(nullptr)
+                    : nlohmann::ordered_json(r.state == ExpectState::kPass);
+    e["measured"] = r.measured && std::isfinite(*r.measured) ? nlohmann::ordered_json(*r.measured)
+                                                             : nlohmann::ordered_json(nullptr);
+    e["measured_text"] = r.measured_text;
+    if (!r.why.empty()) e["why"] = r.why;
+    list.push_back(e);
+  }
+  return list;
+}
+
+}  // namespace
+
+std::string expectationsJson(const std::vector<ExpectResult>& results) {
+  return expectationList(results).dump();
+}
+
 std::string summaryJson(const Simulation& sim, const SessionSummary* session,
                         const ExpectReport& expect) {
   const RunStats& st = sim.stats();
@@ -60,23 +88,11 @@ std::string summaryJson(const Simulation& sim, const SessionSummary* session,
   j["log_rows"] = sim.log().size();
   j["interrupted"] = sim.mode() == RunMode::kScenario && !sim.finished();
   if (expect.results != nullptr) {
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    const nlohmann::ordered_json list = expectationList(*expect.results);
     int met = 0, failed = 0;
     for (const ExpectResult& r : *expect.results) {
-      nlohmann::ordered_json e;
-      e["line"] = r.line;
-      e["text"] = r.text;
-      e["state"] = std::string(stateName(r.state));
-      e["pass"] = r.state == ExpectState::kPending
-                      ? nlohmann::ordered_json(nullptr)
-                      : nlohmann::ordered_json(r.state == ExpectState::kPass);
-      e["measured"] = r.measured && std::isfinite(*r.measured) ? nlohmann::ordered_json(*r.measured)
-                                                               : nlohmann::ordered_json(nullptr);
-      e["measured_text"] = r.measured_text;
-      if (!r.why.empty()) e["why"] = r.why;
       met += r.state == ExpectState::kPass;
       failed += r.state == ExpectState::kFail;
-      list.push_back(e);
     }
     j["expectations"] = list;
     j["expectations_met"] = met;
@@ -221,14 +237,20 @@ bool makeOutputDir(const std::string& dir, std::string& err,
 
 bool writeRunOutputs(const Simulation& sim, const std::string& dir, std::string& err, bool live,
                      const SessionSummary* session, const ExpectReport& expect) {
+  return writeRunOutputs(summaryJson(sim, session, expect), sim.log(), sim.joints(), dir, err,
+                         live);
+}
+
+bool writeRunOutputs(const std::string& summary_json, const RunLog& run_log, int joints,
+                     const std::string& dir, std::string& err, bool live) {
   if (!makeOutputDir(dir, err)) return false;
   const std::string summary_path = dir + "/summary.json", log_path = dir + "/log.csv";
   AtomicFile summary, log;
   if (!summary.open(summary_path, err)) return false;
-  summary.write(summaryJson(sim, session, expect));
+  summary.write(summary_json);
   if (!summary.finish(err)) return false;
   if (!log.open(log_path, err)) return false;
-  writeLogRows(log, sim.log(), sim.joints(), live);
+  writeLogRows(log, run_log, joints, live);
   if (!log.finish(err)) return false;
   stop_signals::testPause("write");
   if (!log.commit(err)) return false;

@@ -36,6 +36,9 @@ struct ExpectReport {
   double wall_s = 0;  // s the evaluation took
 };
 
+/// summary.json's `expectations` list alone, as JSON text (forcelab.test's per-scenario results).
+std::string expectationsJson(const std::vector<ExpectResult>& results);
+
 /// summary.json's text (the contract's keys and forcelab's additions; `expectations` lists each
 /// check with its line, text, state, pass and measured value).
 std::string summaryJson(const Simulation& sim, const SessionSummary* session = nullptr,
@@ -49,6 +52,11 @@ std::string summaryJson(const Simulation& sim, const SessionSummary* session = n
 bool writeRunOutputs(const Simulation& sim, const std::string& dir, std::string& err,
                      bool live = false, const SessionSummary* session = nullptr,
                      const ExpectReport& expect = {});
+
+/// The same from a run's summary.json text and its log, once the simulation is gone (the Python
+/// module's Run.write).
+bool writeRunOutputs(const std::string& summary_json, const RunLog& log, int joints,
+                     const std::string& dir, std::string& err, bool live = false);
 
 /// Checks, before a run, that `dir` can hold the outputs: its path fits the system's limits
 /// (PATH_MAX, NAME_MAX), each folder on it as the kernel walks it is a folder ("file/../out" is

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -48,6 +49,16 @@ class RunLog {
   static constexpr std::size_t kWords = (sizeof(LogRow) + 7) / 8;
   /// Bytes one row takes in the ring.
   static constexpr std::size_t kRowBytes = kWords * 8;
+
+  RunLog() = default;
+  /// Takes over a log no thread appends to any more (a finished run's: Simulation::takeLog).
+  RunLog(RunLog&& o) noexcept
+      : controller_names(std::move(o.controller_names)),
+        words_(std::move(o.words_)),
+        cap_(std::exchange(o.cap_, 0)),
+        written_(o.written_.exchange(0, std::memory_order_relaxed)),
+        recording_(o.recording_.load(std::memory_order_relaxed)) {}
+  RunLog& operator=(RunLog&&) = delete;
 
   /// Allocates the ring for `rows` rows (before the run; not concurrently with append).
   /// The ring is an anonymous mapping populated up front (MAP_POPULATE): zeroed, resident before
@@ -113,6 +124,13 @@ class RunLog {
     if (s > cap_ && index < s - cap_) return false;  // overwritten, or being overwritten
     std::memcpy(&out, buf, sizeof(LogRow));
     return true;
+  }
+
+  /// The ring's storage, for readers of a log no thread appends to any more (a finished run: the
+  /// Python module hands its columns to numpy as views): slot k (row k until the ring wraps, i.e.
+  /// while written() <= capacity()) starts at data() + k * kRowBytes and holds a LogRow.
+  [[nodiscard]] const std::byte* data() const noexcept {
+    return reinterpret_cast<const std::byte*>(words_.data());
   }
 
   /// Controller names by index (filled before the run).

@@ -108,6 +108,14 @@ class PowerUpCache {
   long restored_ = 0, simulated_ = 0, refused_ = 0;
 };
 
+/// The values a strategy of `info` starts with in a run of `sc` on an arm of `joints` joints
+/// whose effective joint inertias at q0 are `joint_inertia`: its defaults (GainScale's inertia
+/// scale, ParamSpec::default_from's scenario key), overlaid with `gains`, which must belong to
+/// `info`. Simulation::paramsFor, and the Python module's view of a scenario's gains.
+control::ParamValues startParams(const Scenario& sc, int joints, const control::VecJ& joint_inertia,
+                                 const control::StrategyInfo& info,
+                                 const std::map<std::string, control::GainValue>& gains);
+
 class Simulation {
  public:
   struct Options {
@@ -218,6 +226,9 @@ class Simulation {
   const control::ControlStack& stack() const { return stack_; }
   const RunLog& log() const { return log_; }
   RunLog& log() { return log_; }
+  /// After the run: hands the log over whole, leaving this simulation's empty (the Python module
+  /// keeps a finished run's log and frees its world).
+  RunLog takeLog() noexcept { return std::move(log_); }
   RunStats& stats() { return stats_; }
   const RunStats& stats() const { return stats_; }
   const control::Iso3& worldToTask() const { return world_to_task_; }

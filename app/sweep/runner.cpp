@@ -12,6 +12,7 @@
 #include "app/config/scenario.hpp"
 #include "app/output/log_csv.hpp"
 #include "app/runtime/rt.hpp"
+#include "app/runtime/run_fast.hpp"
 #include "app/runtime/simulation.hpp"
 #include "app/sweep/pool.hpp"
 #include "app/sweep/results.hpp"
@@ -25,7 +26,8 @@ Runner::Runner(const Spec& spec, std::string base_text, std::string asset_dir,
       asset_dir_(std::move(asset_dir)),
       metric_axes_(std::move(metric_axes)) {}
 
-PointResult Runner::run(std::size_t index, const std::string& logs_dir) const {
+PointResult Runner::run(std::size_t index, const std::string& logs_dir,
+                        const std::atomic<bool>* cancel) const {
   PointResult out;
   out.index = index;
   auto invalid = [&](const std::string& reason) {
@@ -47,11 +49,8 @@ PointResult Runner::run(std::size_t index, const std::string& logs_dir) const {
   so.power_ups = &power_ups_;
   std::unique_ptr<Simulation> sim = Simulation::create(*sc, err, so);
   if (!sim) return invalid(oneLine(err));
-  while (!sim->finished()) {
-    // A sweep point runs to its end unless the user interrupts (checked every 1024 cycles).
-    if ((sim->cycleIndex() & 1023) == 0 && stop_signals::requested()) return out;
-    sim->cycle();
-  }
+  // A sweep point runs to its end unless the user interrupts.
+  if (!runFast(*sim, cancel)) return out;
   const analysis::RunSignals s =
       analysis::signalsOf(sim->log(), SIZE_MAX, analysis::expectNeedsAllSignals(sc->expect));
   const analysis::RunMetrics m = analysis::computeMetrics(s);
@@ -83,14 +82,16 @@ bool Runner::runAll(const RunOptions& opt, std::vector<PointResult>& results,
   std::array<std::atomic<std::size_t>, analysis::kOutcomeCount> classes{};
   std::mutex mu;
   auto job = [&](std::size_t k) {
-    PointResult r = run(indices[k], opt.logs_dir);
+    if (opt.cancel != nullptr && opt.cancel->load()) return false;  // the front end's own stop
+    PointResult r = run(indices[k], opt.logs_dir, opt.cancel);
     if (r.row.empty()) {  // interrupted mid-run, or its log could not be written
       if (!r.error.empty()) {
         std::lock_guard<std::mutex> lock(mu);
         if (err.empty()) err = r.error;
         return false;
       }
-      return true;  // a stop signal: the pool stops taking points
+      // A stop signal: the pool stops taking points by itself; the front end's cancel stops it.
+      return opt.cancel == nullptr || !opt.cancel->load();
     }
     classes[static_cast<std::size_t>(r.cls)].fetch_add(1);
     results[k] = std::move(r);

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -42,6 +43,9 @@ struct RunOptions {
   /// Called on the calling thread with a line to tell the user (fewer workers than asked).
   std::function<void(const std::string&)> notice;
   double progress_period_s = 0.5;
+  /// A stop of the caller's own besides SIGINT/SIGTERM (the Python module's Ctrl-C): when set,
+  /// the workers stop within a cycle of their runs, as on a stop signal. nullptr: none.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 class Runner {
@@ -50,13 +54,15 @@ class Runner {
   Runner(const Spec& spec, std::string base_text, std::string asset_dir,
          std::vector<int> metric_axes);
 
-  /// One point, start to end (thread-safe; nothing shared but read-only data).
-  [[nodiscard]] PointResult run(std::size_t index, const std::string& logs_dir = {}) const;
+  /// One point, start to end (thread-safe; nothing shared but read-only data). Stopped by a stop
+  /// signal or `cancel` (see RunOptions::cancel): an empty row.
+  [[nodiscard]] PointResult run(std::size_t index, const std::string& logs_dir = {},
+                                const std::atomic<bool>* cancel = nullptr) const;
   /// The points of the shard, spread over the workers; results in index order. False when it
-  /// stopped early: SIGINT or SIGTERM arrived (app::stop_signals; `err` empty), or a log could not
-  /// be written, or not one worker thread could be started (`err`). When only some could (a
-  /// process limit: ulimit -u, a container's or Slurm's pid limit) the sweep runs on those, and
-  /// `opt.notice` says so.
+  /// stopped early: SIGINT or SIGTERM arrived (app::stop_signals) or opt.cancel was set (`err`
+  /// empty both), or a log could not be written, or not one worker thread could be started
+  /// (`err`). When only some could (a process limit: ulimit -u, a container's or Slurm's pid
+  /// limit) the sweep runs on those, and `opt.notice` says so.
   bool runAll(const RunOptions& opt, std::vector<PointResult>& results, std::string& err) const;
 
   [[nodiscard]] const std::vector<int>& metricAxes() const { return metric_axes_; }

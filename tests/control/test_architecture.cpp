@@ -89,20 +89,21 @@ TEST(Architecture, ControlIncludesOnlyEigenTheStandardLibraryAndItself) {
 }
 
 // Issue 19: app/'s rooms ranked as control's are, config < input < runtime < output, analysis <
-// sweep < front (app/CMakeLists.txt gives each room an include root of the rooms below it; this
-// reads every #include, so it also holds for a build that would find the headers another way).
-// A room includes its own headers and those of rooms of lower rank, never a sibling of its rank
-// or a room above; physics/'s headers from config up (a scenario holds the plant's own specs,
-// physics::SurfaceSpec and the like, not mirrors of them); ui/ and ImGui in front only (a sweep
-// worker links no UI); SDL in input and front only (config links no SDL); urdfdom in config only;
-// Bullet nowhere (physics/ wraps it).
+// sweep < front < python (the Python module, a front end over front's entry points;
+// app/CMakeLists.txt gives each room an include root of the rooms below it; this reads every
+// #include, so it also holds for a build that would find the headers another way). A room includes
+// its own headers and those of rooms of lower rank, never a sibling of its rank or a room above;
+// physics/'s headers from config up (a scenario holds the plant's own specs, physics::SurfaceSpec
+// and the like, not mirrors of them); ui/ and ImGui in front only (a sweep worker links no UI); SDL
+// in input and front only (config links no SDL); urdfdom in config only; Bullet nowhere (physics/
+// wraps it).
 TEST(Architecture, AppRoomsIncludeOnlyRoomsBelowThem) {
   namespace fs = std::filesystem;
   const fs::path root = fs::path(FORCELAB_TEST_SOURCE) / "app";
   ASSERT_TRUE(fs::is_directory(root)) << root;
   const std::map<std::string, int> rank = {{"config", 0}, {"input", 1},    {"runtime", 2},
                                            {"output", 3}, {"analysis", 3}, {"sweep", 4},
-                                           {"front", 5}};
+                                           {"front", 5},  {"python", 6}};
   auto starts = [](const std::string& h, const char* p) { return h.rfind(p, 0) == 0; };
   int files = 0, app_includes = 0;
   for (const Include& i : includesUnder(root, files)) {
