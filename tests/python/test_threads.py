@@ -1,19 +1,14 @@
-"""Runs release the GIL: two runs in two Python threads take less wall time than the same two in
-a row, they overlap in time, and Python code runs while a run is under way."""
+"""Runs release the GIL: two runs in two Python threads overlap in time, and Python code runs while
+a run is under way. (What two threads gain in wall time is a speed figure, measured by
+app/python/bench/threads_speedup.py, not asserted here.)"""
 
 from __future__ import annotations
 
-import os
 import threading
 import time
 
-import pytest
-
 import forcelab
-from conftest import SANITIZED, SCENARIOS
-
-cores = len(os.sched_getaffinity(0))
-
+from conftest import SCENARIOS
 
 def scenario():
     sc = forcelab.load_scenario(SCENARIOS / "default.yaml", set={"duration": 6.0})
@@ -35,40 +30,6 @@ def in_threads(sc, n=2) -> list[tuple[float, float]]:
     for t in ts:
         t.join()
     return spans
-
-
-@pytest.mark.skipif(cores < 2, reason="needs two cores")
-@pytest.mark.skipif(SANITIZED, reason="wall times under the sanitizers measure the sanitizers")
-def test_two_threads_beat_two_runs_in_a_row():
-    sc = scenario()
-
-    def row() -> tuple[float, float]:
-        w0, c0 = time.perf_counter(), time.process_time()
-        forcelab.run(sc)
-        forcelab.run(sc)
-        return time.perf_counter() - w0, time.process_time() - c0
-
-    def par() -> float:
-        spans = in_threads(sc)
-        return max(e for _, e in spans) - min(s for s, _ in spans)
-
-    # Best of three of each, interleaved, so a burst of other load hits both alike. With the GIL
-    # held through a run, the threads would take as long as the row (or longer); released, two
-    # cores run both at once, about half the row's time.
-    rows, pars = [], []
-    for _ in range(3):
-        rows.append(row())
-        pars.append(par())
-    row_wall, row_cpu = min(rows)
-    par_wall = min(pars)
-    print(f"two runs in a row {row_wall:.3f} s ({row_cpu:.3f} s CPU), in two threads "
-          f"{par_wall:.3f} s")
-    # A machine that gives this process less than 0.8 of a core while one run goes (other work
-    # on a shared machine: its scheduler shares the cores between sessions, not threads) cannot
-    # show two cores' worth; the overlap test below still shows the GIL is released.
-    if row_cpu / row_wall < 0.8:
-        pytest.skip(f"the machine gave one run {row_cpu / row_wall:.2f} of a core: oversubscribed")
-    assert par_wall < row_wall
 
 
 def test_two_runs_in_two_threads_overlap():
