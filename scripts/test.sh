@@ -61,7 +61,7 @@ cmake --build build-asan -j"$JOBS"
 # sanitizers only repeat the Release run's physics at several times the cost; and Newcomer, which
 # configures scratch CMake folders (it tests the scripts, not our code).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Issue2Slice|Newcomer|PandaFindings|PandaScenarios|FreeAxis|HybridNoise|Teleop|RateLadder|LongSession|StopHold)\.'
+  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp":print_suppressions=0 ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Issue2Slice|Newcomer|PandaFindings|PandaScenarios|FreeAxis|HybridNoise|Teleop|RateLadder|LongSession|StopHold)\.'
 
 step "ThreadSanitizer (threaded tests)"
 # Only the program and the test program of its threads (tests/threads/); GCC's -g1 is its line

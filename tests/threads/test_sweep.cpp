@@ -428,7 +428,8 @@ TEST_F(SweepFixture, WorkerThreadsThatCannotStartAreSaidNotFatal) {
   auto run = [&](int nproc, const std::string& out) {
     fs::create_directories(dir.file(out));  // a folder user 65534 may write in
     fs::permissions(dir.file(out), fs::perms(0777));
-    return ft::runShell("prlimit --nproc=" + std::to_string(nproc) +
+    // LeakSanitizer needs a thread of its own at exit, which the limit refuses: off in this run.
+    return ft::runShell("ASAN_OPTIONS=detect_leaks=0 prlimit --nproc=" + std::to_string(nproc) +
                         " setpriv --reuid=65534 --regid=65534 --clear-groups " +
                         ft::shellQuote(dir.file("bin/forcelab")) + " sweep '" + spec +
                         "' --set duration=0.6 --jobs 4 --out " + ft::shellQuote(dir.file(out)));
