@@ -16,17 +16,18 @@ namespace {
 
 using namespace forcelab;
 
+/// The default press (the trigger at half, a 10 N command) with `type`; `press` false: no input.
 std::string pressScenario(const std::string& type, double control_rate = 300,
-                          double physics_rate = 3000, double duration = 4.0) {
+                          double physics_rate = 3000, double duration = 4.0, bool press = true) {
   return "duration: " + std::to_string(duration) +
          "\nrates: {control: " + std::to_string(control_rate) +
-         ", physics: " + std::to_string(physics_rate) + "}\ncontroller: {type: " + type +
-         "}\ninput:\n  - {t: 0, axes: [0, 0, 0.5, 0, 0, 0]}\n";
+         ", physics: " + std::to_string(physics_rate) + "}\ncontroller: {type: " + type + "}\n" +
+         (press ? "input:\n  - {t: 0, axes: [0, 0, 0.5, 0, 0, 0]}\n" : "");
 }
 
 /// The same press on the seven-joint Panda (its shipped scenarios' start pose and table).
-std::string pandaPressScenario(const std::string& type) {
-  return pressScenario(type) +
+std::string pandaPressScenario(const std::string& type, bool press = true) {
+  return pressScenario(type, 300, 3000, 4.0, press) +
          "arm: {model: assets/arms/panda.urdf, q0: [0.0, -0.4888, 0.0, -2.4342, 0.0, 1.9454, "
          "0.7854]}\nsurface: {position: [0.4, 0, 0.3], size: [0.5, 0.6, 0.05]}\n";
 }
@@ -48,11 +49,24 @@ std::unique_ptr<app::Simulation> makeSim(const std::string& yaml) {
   return sim;
 }
 
-/// The controller side of one cycle for `type`, in steady contact (1.5 s into a press).
+/// Whether `type` is a joint-space law: it has no force axis, so the trigger's press drives its
+/// joint command into the table until the measured-force limit stops the arm (about 0.95 s on
+/// the DD Arm II), and a cycle measured there would time the stop's hold, not the law.
+bool jointSpace(const std::string& type) { return type.rfind("joint_", 0) == 0; }
+
+/// The controller side of one cycle for `type` 1.5 s into a run: in steady contact under the
+/// press for the task-space laws; holding the start pose in free air for the joint-space laws.
+/// A run stopped by then is an error, not a figure.
 void strategyCycle(benchmark::State& state, const std::string& type, bool seven = false) {
-  auto sim = makeSim(seven ? pandaPressScenario(type) : pressScenario(type));
+  const bool press = !jointSpace(type);
+  auto sim =
+      makeSim(seven ? pandaPressScenario(type, press) : pressScenario(type, 300, 3000, 4.0, press));
   while (sim->time() < 1.5) sim->cycle();
   auto& stack = sim->stack();
+  if (stack.safety().stopped()) {
+    state.SkipWithError(("the run stopped before the measurement (" + type + ")").c_str());
+    return;
+  }
   // The same joint reading each cycle, with a fresh sequence number (the resolver watchdog would
   // stop the arm on a frozen one, and a stopped arm runs the hold instead of the law).
   control::ResolverSample js = sim->world().readResolvers();
