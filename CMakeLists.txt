@@ -17,6 +17,7 @@ option(FORCELAB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(FORCELAB_BUILD_UI "Build the SDL2/ImGui/OSMesa front end" ON)
 option(FORCELAB_BUILD_BENCH "Build forcelab_bench" ON)
 option(FORCELAB_BUILD_PYTHON "Build the Python module forcelab (pybind11, Debian's python3)" ON)
+option(FORCELAB_LONG_TESTS "Build the long physics suites (tests/CMakeLists.txt: FORCELAB_LONG_TEST_FILES)" ON)
 
 # -Wno-missing-field-initializers: the gains tables use C++20 designated initializers and leave
 # the fields with default member initializers out on purpose (GCC 12 warns about those anyway).
@@ -79,12 +80,23 @@ endfunction()
 # Where the program finds its assets when a scenario path is not next to the scenario.
 set(FORCELAB_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
+# The fuzzers' coverage instrumentation (libFuzzer's fuzzer-no-link) goes into the program's own
+# libraries, which the fuzzers reach, and not into the test programs, which no fuzzer runs: it
+# costs their compilation about 8 % and every sanitized test's run its counters.
+if(FORCELAB_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 add_subdirectory(control)
 add_subdirectory(physics)
 if(FORCELAB_BUILD_UI)
   add_subdirectory(ui)
 endif()
 add_subdirectory(app)
+if(FORCELAB_FUZZ)
+  get_directory_property(_opts COMPILE_OPTIONS)
+  list(REMOVE_ITEM _opts -fsanitize=fuzzer-no-link)
+  set_directory_properties(PROPERTIES COMPILE_OPTIONS "${_opts}")
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

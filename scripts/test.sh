@@ -44,24 +44,27 @@ step "Slurm: a one-node cluster runs a sharded sweep, merged = local"
 scripts/test-slurm.sh build  # skips (exit 0) without root or without munge and Slurm
 
 step "AddressSanitizer + UndefinedBehaviorSanitizer (clang; the same build serves the fuzzer)"
-# Everything is built with ASan/UBSan and coverage instrumentation for libFuzzer (fuzzer-no-link),
-# so one build runs the tests under the sanitizers and fuzzes the scenario parser. Line tables are
-# all the sanitizers' reports need (file:line in every frame), and lighter to build than full
-# debug info.
+# Everything is built with ASan/UBSan, and the program's libraries also with coverage
+# instrumentation for libFuzzer (FORCELAB_FUZZ: fuzzer-no-link), so one build runs the tests under
+# the sanitizers and fuzzes the parsers. Line tables are all the sanitizers' reports need
+# (file:line in every frame), and lighter to build than full debug info. Not built here: the UI
+# (its window tests need the Release run's display), the benchmarks, the Python module (its tests
+# ran in the Release stage; under ASan the interpreter would need the runtime preloaded), and the
+# long physics suites (FORCELAB_LONG_TESTS, tests/CMakeLists.txt), which would only repeat the
+# Release run's physics at several times its cost.
 SAN_FLAGS="-O2 -gline-tables-only -DNDEBUG"
 CC=clang CXX=clang++ ./scripts/configure.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$SAN_FLAGS" -DCMAKE_C_FLAGS_RELWITHDEBINFO="$SAN_FLAGS" \
-  -DFORCELAB_SANITIZE="address;undefined" -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link \
-  -DFORCELAB_FUZZ=ON -DFORCELAB_BUILD_BENCH=OFF -DFORCELAB_BUILD_UI=OFF
+  -DFORCELAB_SANITIZE="address;undefined" -DFORCELAB_FUZZ=ON -DFORCELAB_BUILD_BENCH=OFF \
+  -DFORCELAB_BUILD_UI=OFF -DFORCELAB_BUILD_PYTHON=OFF -DFORCELAB_LONG_TESTS=OFF
 cmake --build build-asan -j"$JOBS"
-# Every test again, except: the long physics suites (the paper's findings, Issue2Slice, the
-# Panda's findings and shipped scenarios, the free-axis law over 5 850 poses, the hybrid switch's
-# 10 s noise presses, 36 turns over the workspace, the rate ladder's presses at up to 20 kHz, a full
-# 256 Ki-sample session record replayed, the safety stops' holds on both arms), which under the
-# sanitizers only repeat the Release run's physics at several times the cost; and Newcomer, which
-# configures scratch CMake folders (it tests the scripts, not our code).
+# Every test built here again, except the long suites that share a file with short ones: the
+# Panda's shipped scenarios, the hybrid switch's 10 s noise presses, 36 turns over the workspace, a
+# full 256 Ki-sample session record replayed, a power-up compared over every plant difference, and
+# a progress line over a pseudo-terminal's whole run.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp":print_suppressions=0 ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 -E '^(Findings|Issue2Slice|Newcomer|PandaFindings|PandaScenarios|FreeAxis|HybridNoise|Teleop|RateLadder|LongSession|StopHold)\.'
+  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp":print_suppressions=0 ctest --test-dir build-asan --output-on-failure -j"$JOBS" --timeout 900 \
+  -E '^(PandaScenarios|HybridNoise|Teleop|LongSession)\.|^PowerUp\.AnyDifferenceInThePlantPowersUpAfresh$|^ExpectTest\.ProgressOnATerminalOnlyNeverIntoAPipeOrAFile$'
 
 step "ThreadSanitizer (threaded tests)"
 # Only the program and the test program of its threads (tests/threads/); GCC's -g1 is its line
@@ -106,21 +109,40 @@ fuzz_corpus_sweep_spec() { seed "$1" assets/sweeps/*.yaml tests/sweeps/*.yaml; }
 fuzz_corpus_set() { seed "$1" tests/fuzz/corpus-set/*; }
 fuzz_corpus_log() { seed "$1" "$work/run/log.csv"; }
 fuzz_corpus_shard() { seed "$1" "$work/shard/shard.json" "$work/shard/shard.csv"; }
-fuzz_failed=""
-for target in $FUZZ_TARGETS; do
+# The targets run $JOBS at a time (each fuzzer is one process on one core), each for the full
+# ${FUZZ_SECONDS} s; their results are read in FUZZ_TARGETS' order.
+fuzz_one() {  # fuzz_one TARGET: runs it on its corpus; its exit code in $work/fuzz-TARGET.rc
+  local target=$1 corpus artifacts rc
   corpus=$(mktemp -d)
   artifacts=$(mktemp -d)
   "fuzz_corpus_$target" "$corpus"
-  set +e
   (cd build-asan && LSAN_OPTIONS=suppressions="$PWD/../tests/lsan.supp" "./bin/fuzz_$target" \
     -max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 -max_len=65536 -timeout=10 \
     -artifact_prefix="$artifacts/" "$corpus") >"$work/fuzz-$target.log" 2>&1
   rc=$?
-  set -e
   rm -rf "$corpus"
+  echo "$artifacts" >"$work/fuzz-$target.artifacts"
+  echo "$rc" >"$work/fuzz-$target.rc"
+}
+set +e
+running=0
+for target in $FUZZ_TARGETS; do
+  fuzz_one "$target" &
+  running=$((running + 1))
+  if [ "$running" -ge "$JOBS" ]; then
+    wait -n
+    running=$((running - 1))
+  fi
+done
+wait
+set -e
+fuzz_failed=""
+for target in $FUZZ_TARGETS; do
+  rc=$(cat "$work/fuzz-$target.rc" 2>/dev/null || echo 1)
+  artifacts=$(cat "$work/fuzz-$target.artifacts" 2>/dev/null || echo "")
   if [ "$rc" -ne 0 ]; then
     tail -n 40 "$work/fuzz-$target.log" >&2
-    echo "fuzz_$target: failed (exit $rc; crash, sanitizer report, leak, timeout or out-of-memory): $artifacts: $(ls "$artifacts")" >&2
+    echo "fuzz_$target: failed (exit $rc; crash, sanitizer report, leak, timeout or out-of-memory): $artifacts: $(ls "$artifacts" 2>/dev/null)" >&2
     fuzz_failed="$fuzz_failed $target"
   else
     echo "fuzz_$target: $(grep -o 'Done [0-9]* runs' "$work/fuzz-$target.log" || echo nothing found) in ${FUZZ_SECONDS} s, nothing found"
