@@ -4,6 +4,7 @@
 // may run, and what scripts/test.sh runs where.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <regex>
 
 #include "app/config/scenario_keys.hpp"
@@ -122,7 +123,7 @@ TEST(Docs, ReadmeSaysWhatTestShRunsWhere) {
   const std::string ci = section(readme(), "Tests and CI");
   ASSERT_FALSE(ci.empty());
   const auto excluded = suitesOf(script, "-E");
-  EXPECT_EQ(excluded.size(), 11u);
+  EXPECT_EQ(excluded.size(), 4u);
   const auto asan = ci.find("AddressSanitizer");
   const auto tsan = ci.find("ThreadSanitizer");
   ASSERT_NE(asan, std::string::npos);
@@ -131,10 +132,44 @@ TEST(Docs, ReadmeSaysWhatTestShRunsWhere) {
     const auto at = ci.find("`" + s + "`", asan);
     EXPECT_TRUE(at != std::string::npos && at < tsan) << s << " (excluded under ASan)";
   }
+  // The files the sanitizer stage does not build (FORCELAB_LONG_TESTS=OFF), each named there.
+  EXPECT_NE(script.find("-DFORCELAB_LONG_TESTS=OFF"), std::string::npos);
+  const std::string cmake = ft::readText(ft::sourceDir() + "/tests/CMakeLists.txt");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(cmake, m, std::regex(R"(set\(FORCELAB_LONG_TEST_FILES([^)]*)\))")));
+  std::stringstream files(m[1].str());
+  int named = 0;
+  for (std::string f; files >> f; ++named) {
+    const auto at = ci.find("`" + f + "`", asan);
+    EXPECT_TRUE(at != std::string::npos && at < tsan) << f << " (not built under ASan)";
+    EXPECT_TRUE(std::filesystem::exists(ft::sourceDir() + "/tests/" + f)) << f;
+  }
+  EXPECT_GE(named, 8);
   for (const auto& s : suitesOf(script, "-R"))
     EXPECT_NE(ci.find("`" + s + "`", tsan), std::string::npos) << s << " (run under TSan)";
   EXPECT_NE(ci.find("for 30 s (`FUZZ_SECONDS`)"), std::string::npos);
   EXPECT_NE(script.find("FUZZ_SECONDS=${FUZZ_SECONDS:-30}"), std::string::npos);
+}
+
+// docs/architecture.md is linked from the README's top, holds what a developer needs (the rooms,
+// the threads, one cycle's data path, how to add a strategy, a key and a command), and every
+// source path it names exists, so it cannot drift from the tree unnoticed.
+TEST(Docs, ArchitectureIsLinkedFromTheTopAndNamesFilesThatExist) {
+  const std::string r = readme();
+  const auto link = r.find("(docs/architecture.md)");
+  ASSERT_NE(link, std::string::npos);
+  EXPECT_LT(link, r.find("\n## ")) << "linked before the README's first section";
+  const std::string doc = ft::readText(ft::sourceDir() + "/docs/architecture.md");
+  for (const char* title :
+       {"## The rooms", "## The threads", "## One cycle: the data's path", "## How to add",
+        "**Adding a strategy.**", "**Adding a scenario key.**", "Adding a command"})
+    EXPECT_NE(doc.find(title), std::string::npos) << title;
+  const std::regex path(
+      R"(`((control|physics|ui|app|tests|assets|scripts)/[A-Za-z0-9_./]+\.(hpp|cpp|txt|md|yaml|sh))`)");
+  int named = 0;
+  for (std::sregex_iterator it(doc.begin(), doc.end(), path), end; it != end; ++it, ++named)
+    EXPECT_TRUE(std::filesystem::exists(ft::sourceDir() + "/" + (*it)[1].str())) << (*it)[1];
+  EXPECT_GE(named, 10);
 }
 
 }  // namespace
