@@ -9,13 +9,13 @@ pkg_check_modules(KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 # runner): ThreadSanitizer builds only that program.
 # The long physics suites: files that hold nothing but runs of seconds to minutes of simulated
 # time (the paper's findings, the slice, the free-axis law over 5 850 poses, the stops' holds, the
-# rate ladder) or, for Newcomer, scratch CMake configures. The sanitizer stage of scripts/test.sh
+# rate ladder) or, for ReadmeCommands, scratch CMake configures. The sanitizer stage of scripts/test.sh
 # builds without them (FORCELAB_LONG_TESTS=OFF): under the sanitizers they would only repeat the
 # Release run's physics at several times its cost. Suites of this kind inside mixed files are
 # left out of that stage by its ctest -E list instead.
 set(FORCELAB_LONG_TEST_FILES
     control/test_free_axis.cpp app/test_findings.cpp app/test_findings_actuator.cpp
-    app/test_findings_panda.cpp app/test_issue2_slice.cpp app/test_newcomer.cpp
+    app/test_findings_panda.cpp app/test_press_findings.cpp app/test_readme_commands.cpp
     app/test_rate_ladder.cpp app/test_stop_hold.cpp)
 foreach(module control physics app input threads ui)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)

@@ -73,7 +73,7 @@ TEST(Findings, IntegralTracksForceStepsWithoutLosingContact) {
 // Paper sec. 7: proportional control "had a large steady state error which cannot be eliminated";
 // with less accurate actuators (torque_scale s < 1) the error grows. Statics at rest:
 // f_z = (s (1 + Kfp) f_c + r_z) / (1 + s Kfp) with r = -(1 - s) J^-T g, the gravity torque the
-// actuators fail to deliver, seen at the tool (test_issue2_slice checks the number). Here only the
+// actuators fail to deliver, seen at the tool (test_press_findings checks the number). Here only the
 // ordering and a clear growth: |e| at s = 0.85 and 0.75 above 1 N and growing by > 1 N per step
 // (seen 0.09, 14.6, 28.0 N: the gravity deficit dominates), while s = 1 stays within 0.3 N (3%:
 // the only error left is the sensor's weight compensation, ~0.05 N, and the noise wander), and no

@@ -1,5 +1,5 @@
 // The paper's findings on the seven-joint Panda (a representative subset of test_findings.cpp and
-// test_issue2_slice.cpp): integral control's zero steady-state error, proportional control's
+// test_press_findings.cpp): integral control's zero steady-state error, proportional control's
 // steady-state error and eq. 1's prediction of it, the hybrid switch's single change of mode under
 // noise, and impact control against proportional and integral control on a stiff surface. The real
 // program, real Bullet; the Panda starts 5 cm above a 1e4 N/m table (assets/scenarios/panda/). Its
@@ -79,7 +79,7 @@ TEST(PandaFindings, IntegralTracksForceStepsWithZeroError) {
 // so f_m,z = (s (1 + Kfp) f_c + r_z) / (1 + s Kfp) with r = -(1 - s) w, as on the DD Arm II. J and
 // g from the model at the final pose (inverse kinematics from the logged MezP, minimum-norm steps
 // from q0, which keep q0's null-space coordinate, where the posture task holds it). Tolerance
-// 0.4 N as in test_issue2_slice (MezForc's weight-compensation residue, the noise, the resolver).
+// 0.4 N as in test_press_findings (MezForc's weight-compensation residue, the noise, the resolver).
 // And the error grows with the inaccuracy (s = 1, 0.85, 0.75: seen 0.01, 3.6, 6.2 N; required
 // s = 1 within 0.3 N, then growth by more than 1 N a step), while integral control at s = 0.75
 // stays within 0.2 N of 10 N. No run ends in a safety stop.

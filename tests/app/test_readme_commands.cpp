@@ -1,7 +1,8 @@
-// The newcomer's path: the README's first command (CMake's default generator into build/) and its
-// second (scripts/test.sh, which prefers Ninja) must work in either order in one checkout. Both
-// orders are replayed here, configure-only, in scratch folders (a few seconds each): test.sh
-// configures every folder through scripts/configure.sh, which keeps a folder's generator.
+// The README's two commands, as a newcomer runs them: the README's first command (CMake's default
+// generator into build/) and its second (scripts/test.sh, which prefers Ninja) must work in either
+// order in one checkout. Both orders are replayed here, configure-only, in scratch folders (a few
+// seconds each): test.sh configures every folder through scripts/configure.sh, which keeps a
+// folder's generator.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -32,7 +33,7 @@ std::string generatorOf(const std::string& dir) {
   return m.size() > 1 ? m[1].str() : "";
 }
 
-TEST(Newcomer, TestScriptConfiguresEveryFolderThroughConfigureSh) {
+TEST(ReadmeCommands, TestScriptConfiguresEveryFolderThroughConfigureSh) {
   const std::string sh = ft::readText(ft::sourceDir() + "/scripts/test.sh");
   EXPECT_EQ(sh.find("cmake -S"), std::string::npos) << "a folder configured around configure.sh";
   for (const char* dir : {"build ", "build-asan ", "build-tsan "})
@@ -43,7 +44,7 @@ TEST(Newcomer, TestScriptConfiguresEveryFolderThroughConfigureSh) {
             std::string::npos);
 }
 
-TEST(Newcomer, ReadmeBuildThenTestScript) {
+TEST(ReadmeCommands, ReadmeBuildThenTestScript) {
   ft::TempDir d("forcelab-newcomer");
   const std::string b = d.file("build");
   const auto first = readmeConfigure(b);
@@ -67,7 +68,7 @@ TEST(Newcomer, ReadmeBuildThenTestScript) {
 // it) and nothing of the tests: the commands Ninja would run for the named targets (-t commands,
 // which builds nothing) link both programs and compile no test; `all` (scripts/test.sh) links
 // the test programs.
-TEST(Newcomer, ReadmeCommandOneBuildsTheProgramsNotTheTests) {
+TEST(ReadmeCommands, ReadmeCommandOneBuildsTheProgramsNotTheTests) {
   const std::string readme = ft::readText(ft::sourceDir() + "/README.md");
   const std::string build = "cmake --build build -j2 --target forcelab forcelab_bench && ";
   ASSERT_NE(readme.find(build + "build/bin/forcelab --headless"), std::string::npos)
@@ -89,7 +90,7 @@ TEST(Newcomer, ReadmeCommandOneBuildsTheProgramsNotTheTests) {
   EXPECT_NE(all.out.find("-o bin/forcelab_tests_app "), std::string::npos);
 }
 
-TEST(Newcomer, TestScriptThenReadmeBuild) {
+TEST(ReadmeCommands, TestScriptThenReadmeBuild) {
   ft::TempDir d("forcelab-newcomer");
   const std::string b = d.file("build");
   const auto first = testShConfigure(b);

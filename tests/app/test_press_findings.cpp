@@ -1,6 +1,6 @@
-// Issue 2's evidence through the real program and real Bullet: integral control beats an actuator
-// error, proportional control keeps exactly the error eq. 1 predicts for it, and the hybrid
-// switch changes mode once on contact under 0.1 N noise.
+// The paper's findings on the default press, through the real program and real Bullet: integral
+// control beats an actuator error, proportional control keeps exactly the error eq. 1 predicts
+// for it, and the hybrid switch changes mode once on contact under 0.1 N noise.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -32,7 +32,7 @@ ft::ScenarioRun run(const std::string& body) {
 // wander (~0.15 N std, correlation ~0.2 s) averages to ~0.04 N over 1 s. The force the controller
 // sees, MezForc, must be on the reference within 0.5% (0.05 N: the same wander): that separates
 // the control law's zero steady-state error from any sensing offset between MezForc and TrueForc.
-TEST(Issue2Slice, IntegralReachesReferenceDespiteTorqueScale) {
+TEST(PressFindings, IntegralReachesReferenceDespiteTorqueScale) {
   const auto r =
       run("duration: 4.0\nactuator: {torque_scale: 0.85}\ncontroller: {type: integral}\n" +
           std::string(kPress));
@@ -50,7 +50,7 @@ TEST(Issue2Slice, IntegralReachesReferenceDespiteTorqueScale) {
 // weight-compensation and bias residue (~0.2 N, entering times s Kfp / (1 + s Kfp) = 0.3), the
 // residual motion and noise wander (~0.1 N), and the pose from 16-bit resolvers (1e-4 rad,
 // changing g by far less). A law without feedforward or without the s factor misses by several N.
-TEST(Issue2Slice, ProportionalErrorMatchesEquation1) {
+TEST(PressFindings, ProportionalErrorMatchesEquation1) {
   const double s = 0.85, Kfp = 0.5, fc = 10.0;
   const auto r =
       run("duration: 3.0\nactuator: {torque_scale: 0.85}\n"
@@ -74,7 +74,7 @@ TEST(Issue2Slice, ProportionalErrorMatchesEquation1) {
 // Paper sec. 6.4: 2 N to force control, 1 N back, so 0.1 N noise cannot chatter the switch.
 // Gentle approach (0.05 m/s: first force peak v sqrt(k m) ~ 16 N, no rebound below 1 N), 5 N
 // reference, 3 s: exactly one switch in summary.json and one 0 -> 1 transition of SHybrid[2].
-TEST(Issue2Slice, HybridSwitchChangesModeOnceUnderNoise) {
+TEST(PressFindings, HybridSwitchChangesModeOnceUnderNoise) {
   for (int seed = 1; seed <= 2; ++seed) {
     const auto r = run("duration: 3.0\nseed: " + std::to_string(seed) +
                        "\nsensor: {noise: 0.1}\ncontroller: {type: integral}\n"
