@@ -22,27 +22,24 @@ using namespace forcelab::control;
 
 constexpr int kRing = 64;
 
-struct Inputs {
+/// sgtoft's inputs on the DD Arm II: gauge sets and sensor poses around the start pose.
+struct SensorInputs {
   ArmModel m = buildModel(forcelab::testing::ddArmDescription());
-  std::array<Vec6, kRing> q, qd, qdd;
   std::array<StrainGaugeSet, kRing> gauges;
   std::array<Iso3, kRing> sensor_pose;
   GaugeVec bias;
   Iso3 world_task = Iso3::Identity();
 
-  Inputs() {
+  SensorInputs() {
     std::mt19937 rng(42);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     const Vec6 q0 = forcelab::testing::ddArmQ0();
     ArmData d = makeData(m);
     for (int k = 0; k < kRing; ++k) {
-      for (int i = 0; i < 6; ++i) {
-        q[k][i] = q0[i] + 0.2 * u(rng);
-        qd[k][i] = u(rng);
-        qdd[k][i] = 3.0 * u(rng);
-      }
+      Vec6 q;
+      for (int i = 0; i < 6; ++i) q[i] = q0[i] + 0.2 * u(rng);
       for (int i = 0; i < kGauges; ++i) gauges[k].counts[i] = 200.0 * u(rng);
-      forwardKinematics(m, d, q[k]);
+      forwardKinematics(m, d, q);
       sensor_pose[k] = d.sensor_pose;
     }
     for (int i = 0; i < kGauges; ++i) bias[i] = 10.0 * u(rng);
@@ -53,13 +50,13 @@ struct Inputs {
   }
 };
 
-const Inputs& inputs() {
-  static const Inputs in;
+const SensorInputs& inputs() {
+  static const SensorInputs in;
   return in;
 }
 
 void BM_sgtoft(benchmark::State& state) {
-  const Inputs& in = inputs();
+  const SensorInputs& in = inputs();
   int k = 0;
   for (auto _ : state) {
     Vec6 f = sgtoft(in.gauges[k], in.bias, in.m, in.sensor_pose[k], in.world_task);
@@ -69,91 +66,22 @@ void BM_sgtoft(benchmark::State& state) {
 }
 BENCHMARK(BM_sgtoft);
 
-void BM_fkj(benchmark::State& state) {
-  const Inputs& in = inputs();
-  ArmData d = makeData(in.m);
-  int k = 0;
-  for (auto _ : state) {
-    fkj(in.m, d, in.q[k]);
-    benchmark::DoNotOptimize(d.J);
-    k = (k + 1) & (kRing - 1);
-  }
-}
-BENCHMARK(BM_fkj);
+// ---- the model routines, one benchmark per arm: BM_<routine> on the DD Arm II, BM_<routine>_7 on
+// the seven-joint Panda (assets/arms/panda.urdf) ----
 
-void BM_fkjij(benchmark::State& state) {
-  const Inputs& in = inputs();
-  ArmData d = makeData(in.m);
-  int k = 0;
-  for (auto _ : state) {
-    fkjij(in.m, d, in.q[k], in.world_task.linear().transpose());
-    benchmark::DoNotOptimize(d.rcond);
-    benchmark::DoNotOptimize(d.A);
-    k = (k + 1) & (kRing - 1);
-  }
-}
-BENCHMARK(BM_fkjij);
-
-void BM_invdynamics(benchmark::State& state) {
-  const Inputs& in = inputs();
-  ArmData d = makeData(in.m);
-  int k = 0;
-  for (auto _ : state) {
-    rnea(in.m, d, in.q[k], in.qd[k], in.qdd[k], true);
-    benchmark::DoNotOptimize(d.tau);
-    k = (k + 1) & (kRing - 1);
-  }
-}
-BENCHMARK(BM_invdynamics);
-
-void BM_gravcomp(benchmark::State& state) {
-  const Inputs& in = inputs();
-  ArmData d = makeData(in.m);
-  int k = 0;
-  for (auto _ : state) {
-    gravity(in.m, d, in.q[k]);
-    benchmark::DoNotOptimize(d.g);
-    k = (k + 1) & (kRing - 1);
-  }
-}
-BENCHMARK(BM_gravcomp);
-
-void BM_massMatrix(benchmark::State& state) {
-  const Inputs& in = inputs();
-  ArmData d = makeData(in.m);
-  int k = 0;
-  for (auto _ : state) {
-    massMatrix(in.m, d, in.q[k]);
-    benchmark::DoNotOptimize(d.M);
-    k = (k + 1) & (kRing - 1);
-  }
-}
-BENCHMARK(BM_massMatrix);
-
-// ---- the same routines on the seven-joint Panda (assets/arms/panda.urdf) ----
-
-struct Inputs7 {
+/// An arm's model and a ring of joint states around its start pose.
+struct ArmInputs {
   ArmModel m;
   std::array<VecJ, kRing> q, qd, qdd;
   Mat3 R_task = Eigen::AngleAxisd(3.141592653589793, Vec3::UnitX()).toRotationMatrix();
-  Inputs7() {
-    std::string err;
-    const auto d = forcelab::app::loadArm(std::string(FORCELAB_ASSET_DIR) + "/arms/panda.urdf",
-                                          forcelab::app::ArmRequest{}, err);
-    if (!d) {
-      std::fprintf(stderr, "bench: %s\n", err.c_str());
-      std::abort();
-    }
-    m = buildModel(*d);
+  ArmInputs(ArmModel model, const VecJ& q0) : m(std::move(model)) {
     std::mt19937 rng(42);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    VecJ q0(7);
-    q0 << 0.0, -0.4888, 0.0, -2.4342, 0.0, 1.9454, 0.7854;
     for (int k = 0; k < kRing; ++k) {
-      q[k].resize(7);
-      qd[k].resize(7);
-      qdd[k].resize(7);
-      for (int i = 0; i < 7; ++i) {
+      q[k].resize(m.nj);
+      qd[k].resize(m.nj);
+      qdd[k].resize(m.nj);
+      for (int i = 0; i < m.nj; ++i) {
         q[k][i] = q0[i] + 0.2 * u(rng);
         qd[k][i] = u(rng);
         qdd[k][i] = 3.0 * u(rng);
@@ -162,87 +90,97 @@ struct Inputs7 {
   }
 };
 
-const Inputs7& inputs7() {
-  static const Inputs7 in;
+const ArmInputs& ddArm() {
+  static const ArmInputs in(buildModel(forcelab::testing::ddArmDescription()),
+                            forcelab::testing::ddArmQ0());
   return in;
 }
 
-void BM_fkj_7(benchmark::State& state) {
-  const Inputs7& in = inputs7();
+const ArmInputs& panda() {
+  static const ArmInputs in = [] {
+    std::string err;
+    const auto d = forcelab::app::loadArm(std::string(FORCELAB_ASSET_DIR) + "/arms/panda.urdf",
+                                          forcelab::app::ArmRequest{}, err);
+    if (!d) {
+      std::fprintf(stderr, "bench: %s\n", err.c_str());
+      std::abort();
+    }
+    VecJ q0(7);
+    q0 << 0.0, -0.4888, 0.0, -2.4342, 0.0, 1.9454, 0.7854;
+    return ArmInputs(buildModel(*d), q0);
+  }();
+  return in;
+}
+
+using Arm = const ArmInputs& (*)();
+
+/// Runs `call(in, d, k)` on joint state k of the ring, k advancing every iteration.
+template <class Call>
+void onRing(benchmark::State& state, Arm arm, Call call) {
+  const ArmInputs& in = arm();
   ArmData d = makeData(in.m);
   int k = 0;
   for (auto _ : state) {
-    fkj(in.m, d, in.q[k]);
-    benchmark::DoNotOptimize(d.J);
+    call(in, d, k);
     k = (k + 1) & (kRing - 1);
   }
 }
-BENCHMARK(BM_fkj_7);
 
-void BM_fkjij_7(benchmark::State& state) {
-  const Inputs7& in = inputs7();
-  ArmData d = makeData(in.m);
-  int k = 0;
-  for (auto _ : state) {
+void fkjBench(benchmark::State& st, Arm arm) {
+  onRing(st, arm, [](const ArmInputs& in, ArmData& d, int k) {
+    fkj(in.m, d, in.q[k]);
+    benchmark::DoNotOptimize(d.J);
+  });
+}
+void fkjijBench(benchmark::State& st, Arm arm) {
+  onRing(st, arm, [](const ArmInputs& in, ArmData& d, int k) {
     fkjij(in.m, d, in.q[k], in.R_task);
     benchmark::DoNotOptimize(d.rcond);
     benchmark::DoNotOptimize(d.A);
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
-BENCHMARK(BM_fkjij_7);
-
-void BM_invdynamics_7(benchmark::State& state) {
-  const Inputs7& in = inputs7();
-  ArmData d = makeData(in.m);
-  int k = 0;
-  for (auto _ : state) {
+void invdynamicsBench(benchmark::State& st, Arm arm) {
+  onRing(st, arm, [](const ArmInputs& in, ArmData& d, int k) {
     rnea(in.m, d, in.q[k], in.qd[k], in.qdd[k], true);
     benchmark::DoNotOptimize(d.tau);
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
-BENCHMARK(BM_invdynamics_7);
-
-void BM_gravcomp_7(benchmark::State& state) {
-  const Inputs7& in = inputs7();
-  ArmData d = makeData(in.m);
-  int k = 0;
-  for (auto _ : state) {
+void gravcompBench(benchmark::State& st, Arm arm) {
+  onRing(st, arm, [](const ArmInputs& in, ArmData& d, int k) {
     gravity(in.m, d, in.q[k]);
     benchmark::DoNotOptimize(d.g);
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
-BENCHMARK(BM_gravcomp_7);
-
-void BM_massMatrix_7(benchmark::State& state) {
-  const Inputs7& in = inputs7();
-  ArmData d = makeData(in.m);
-  int k = 0;
-  for (auto _ : state) {
+void massMatrixBench(benchmark::State& st, Arm arm) {
+  onRing(st, arm, [](const ArmInputs& in, ArmData& d, int k) {
     massMatrix(in.m, d, in.q[k]);
     benchmark::DoNotOptimize(d.M);
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
-BENCHMARK(BM_massMatrix_7);
-
 /// The dynamically consistent task inverse with a null-space term (impedance and resolved
 /// acceleration on seven joints): mass matrix, Cartesian inertia, u = u0 + J# (v - J u0).
-void BM_solveTaskAccel_7(benchmark::State& state) {
-  const Inputs7& in = inputs7();
-  ArmData d = makeData(in.m);
-  int k = 0;
-  Vec6 v = Vec6::Constant(0.3);
-  for (auto _ : state) {
+void solveTaskAccelBench(benchmark::State& st, Arm arm) {
+  const Vec6 v = Vec6::Constant(0.3);
+  onRing(st, arm, [&v](const ArmInputs& in, ArmData& d, int k) {
     fkjij(in.m, d, in.q[k], in.R_task);
     massMatrix(in.m, d);
     const VecJ u = solveTaskAccel(d, v, in.qdd[k]);
     benchmark::DoNotOptimize(u.data());
-    k = (k + 1) & (kRing - 1);
-  }
+  });
 }
-BENCHMARK(BM_solveTaskAccel_7);
+
+const bool kRegistered = [] {
+  using Bench = void (*)(benchmark::State&, Arm);
+  const std::pair<const char*, Bench> routines[] = {{"BM_fkj", fkjBench},
+                                                    {"BM_fkjij", fkjijBench},
+                                                    {"BM_invdynamics", invdynamicsBench},
+                                                    {"BM_gravcomp", gravcompBench},
+                                                    {"BM_massMatrix", massMatrixBench}};
+  for (const auto& [suffix, arm] : {std::pair<const char*, Arm>{"", ddArm}, {"_7", panda}})
+    for (const auto& [name, bench] : routines)
+      benchmark::RegisterBenchmark((std::string(name) + suffix).c_str(), bench, arm);
+  benchmark::RegisterBenchmark("BM_solveTaskAccel_7", solveTaskAccelBench, Arm{panda});
+  return true;
+}();
 
 }  // namespace
