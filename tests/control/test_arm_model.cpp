@@ -1,6 +1,8 @@
-// The controller's arm model checked against first principles: finite differences of forward
-// kinematics and of potential energy, the Newton-Euler / composite-body identity, passivity of the
-// Coriolis terms, and the DD Arm II start pose. Every tolerance is argued where it is used.
+// The DD Arm II's own model checks: the tool merged into link 6, the start pose, the square
+// Jacobian's inverse and Cartesian inertia, and the wrist singularity. The checks every arm shares
+// (finite differences of forward kinematics and of potential energy, the Newton-Euler /
+// composite-body identity, passivity of the Coriolis terms) run over every arm in
+// test_model_principles.cpp. Every tolerance is argued where it is used.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -113,93 +115,6 @@ TEST_F(ArmModelTest, StartPosePutsToolTipAboveTableHeadingDown) {
   EXPECT_NEAR(
       (d.sensor_pose.translation() - d.tool_pose.translation() - 0.1 * Vec3::UnitZ()).norm(), 0.0,
       1e-3);
-}
-
-TEST_F(ArmModelTest, JacobianMatchesFiniteDifferencesOfForwardKinematics) {
-  for (int trial = 0; trial < 5; ++trial) {
-    const Vec6 q = randomQ();
-    const Mat6 J = jacobian(q);
-    Mat6 Jfd;
-    for (int i = 0; i < 6; ++i) {
-      Vec6 dq = Vec6::Zero();
-      dq[i] = kH;
-      const Iso3 Tp = toolPose(q + dq), Tm = toolPose(q - dq);
-      Jfd.block<3, 1>(0, i) = (Tp.translation() - Tm.translation()) / (2 * kH);
-      // Angular velocity (world frame): rotation vector of R(q+h) R(q-h)^T over 2h.
-      const Eigen::AngleAxisd aa(Mat3(Tp.linear() * Tm.linear().transpose()));
-      Jfd.block<3, 1>(3, i) = aa.axis() * aa.angle() / (2 * kH);
-    }
-    // Entries are O(1) (m/rad and rad/rad): 1e-7 absolute, see kH.
-    EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff(), 1e-7) << "q = " << q.transpose();
-  }
-}
-
-TEST_F(ArmModelTest, GravityIsGradientOfPotentialEnergy) {
-  for (int trial = 0; trial < 5; ++trial) {
-    const Vec6 q = randomQ();
-    gravity(m, d, q);
-    Vec6 gfd;
-    for (int i = 0; i < 6; ++i) {
-      Vec6 dq = Vec6::Zero();
-      dq[i] = kH;
-      gfd[i] = (potential(q + dq) - potential(q - dq)) / (2 * kH);
-    }
-    // |g| ~ 100 N m, V ~ 300 J: rounding 300 * 1e-16 / 1e-5 ~ 3e-9, truncation ~ 1e-8.
-    EXPECT_LT((d.g - gfd).cwiseAbs().maxCoeff(), 1e-6) << "q = " << q.transpose();
-    // The static Newton-Euler recursion gives the same torques.
-    rnea(m, d, q, Vec6::Zero(), Vec6::Zero(), true);
-    EXPECT_LT((d.tau - d.g).cwiseAbs().maxCoeff(), 1e-10);
-  }
-  // Without gravity there is nothing to hold.
-  ArmModel m0 = m;
-  m0.gravity.setZero();
-  gravity(m0, d, randomQ());
-  EXPECT_EQ(d.g.cwiseAbs().maxCoeff(), 0.0);
-}
-
-TEST_F(ArmModelTest, MassMatrixIsSymmetricPositiveDefiniteAndMatchesRnea) {
-  for (int trial = 0; trial < 5; ++trial) {
-    const Vec6 q = randomQ();
-    massMatrix(m, d, q);
-    const Mat6 M = d.M;
-    EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-12);
-    EXPECT_EQ(Eigen::LLT<Mat6>(M).info(), Eigen::Success);
-    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat6>(M).eigenvalues().minCoeff(), 0.0);
-    // CRBA and RNEA are different recursions of the same physics: agreement to rounding
-    // (|M qdd| ~ 10 N m, 1e-10 absolute is ~1e5 eps).
-    for (int k = 0; k < 3; ++k) {
-      const Vec6 qdd = randomV(5.0);
-      rnea(m, d, q, Vec6::Zero(), qdd, false);
-      EXPECT_LT((d.tau - M * qdd).cwiseAbs().maxCoeff(), 1e-10);
-    }
-  }
-}
-
-TEST_F(ArmModelTest, CoriolisTermsArePassive) {
-  // qd^T (Mdot - 2 C) qd = 0, so qd^T h(q, qd) = 1/2 qd^T Mdot qd with h = C qd.
-  for (int trial = 0; trial < 5; ++trial) {
-    const Vec6 q = randomQ(), qd = randomV(2.0);
-    rnea(m, d, q, qd, Vec6::Zero(), false);
-    const double lhs = qd.dot(d.tau);
-    const Mat6 Mdot = (massAt(q + kH * qd) - massAt(q - kH * qd)) / (2 * kH);
-    const double rhs = 0.5 * qd.dot(Mdot * qd);
-    // Both are O(10) W; FD error of Mdot ~ 1e-9 relative: 1e-6 absolute.
-    EXPECT_NEAR(lhs, rhs, 1e-6) << "q = " << q.transpose();
-    // And the terms are not trivially zero (the check would be vacuous otherwise).
-    EXPECT_GT(d.tau.norm(), 1e-3);
-  }
-}
-
-TEST_F(ArmModelTest, JdotQdotMatchesFiniteDifferenceOfJacobian) {
-  for (int trial = 0; trial < 5; ++trial) {
-    const Vec6 q = randomQ(), qd = randomV(2.0);
-    jdotQdot(m, d, q, qd);
-    const Mat6 Jdot = (jacobian(q + kH * qd) - jacobian(q - kH * qd)) / (2 * kH);
-    const Vec6 fd = Jdot * qd;
-    // |Jdot qd| ~ 1..10 m/s^2; FD error ~ 1e-9: 1e-7 absolute.
-    EXPECT_LT((d.jdot_qdot - fd).cwiseAbs().maxCoeff(), 1e-7) << "q = " << q.transpose();
-    EXPECT_GT(fd.norm(), 1e-3);
-  }
 }
 
 TEST_F(ArmModelTest, InverseJacobianAndCartesianInertia) {

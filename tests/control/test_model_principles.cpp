@@ -1,10 +1,16 @@
-// The controller's model on seven-joint arms, against first principles: the shipped Panda and the
-// awkward arm (products of inertia, rotated inertial frames, oblique axes, a heavy fixed link
-// between joints, side branches, rotated sensor and tool frames), both through the real URDF
-// loader. The same checks as test_arm_model.cpp's on the DD Arm II, plus the redundant arm's own:
-// the dynamically consistent inverse and both null-space projectors. Tolerances as argued there
-// (central differences with h = 1e-5: truncation ~1e-10, rounding ~1e-11 for kinematics and
-// ~1e-9 for torques of tens of N m).
+// The controller's model on every arm, against first principles, one test per property run over
+// the arms (TEST_P): the six-joint DD Arm II (the fixture description), the shipped seven-joint
+// Panda and the awkward seven-joint arm (products of inertia, rotated inertial frames, oblique
+// axes, a heavy fixed link between joints, side branches, rotated sensor and tool frames), the
+// last two through the real URDF loader. The redundant arms' own checks (the dynamically
+// consistent inverse's null space and both null-space projectors) run on the seven-joint arms.
+// test_arm_model.cpp holds the DD Arm II's own (its tool merge, start pose, square Jacobian's
+// inverse and wrist singularity).
+//
+// Central differences: truncation error ~ h^2/6 |f'''| and rounding ~ eps |f| / h. With
+// |f''|, |f'''| of order 1..10 for a 1.2 m arm and h = 1e-5, truncation ~ 2e-10 and rounding
+// ~ 1e-11 (kinematics) / 1e-9 (dynamics, |tau| ~ 100 N m): 1e-7 relative tolerances leave a
+// margin of 100 while any wrong sign, axis or lever arm shows up at the 1e-2 level.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -14,6 +20,7 @@
 #include <random>
 
 #include "common/arms.hpp"
+#include "common/ddarm_fixture.hpp"
 #include "control/model/arm_model.hpp"
 #include "control/strategies/posture.hpp"
 
@@ -24,16 +31,22 @@ constexpr double kH = 1e-5;
 using MatX = Eigen::MatrixXd;
 using VecX = Eigen::VectorXd;
 
-struct Arm7 : ::testing::TestWithParam<const char*> {
+/// The arm named by the parameter: "dd_arm2" (the fixture description), "awkward", or a shipped
+/// URDF's name.
+ArmDescription armNamed(const std::string& name) {
+  if (name == "dd_arm2") return testing::ddArmDescription();
+  if (name == "awkward") return testing::awkwardArm();
+  return testing::shippedArm(name);
+}
+
+struct ArmModelOf : ::testing::TestWithParam<const char*> {
   ArmModel m;
   ArmData d;
   std::mt19937 rng{4242};
 
   void SetUp() override {
-    const std::string name = GetParam();
-    m = buildModel(name == std::string("awkward") ? testing::awkwardArm()
-                                                  : testing::shippedArm(name));
-    ASSERT_EQ(m.nj, 7);
+    m = buildModel(armNamed(GetParam()));
+    ASSERT_GE(m.nj, 6);
     d = makeData(m);
   }
   VecJ randomQ(double scale = 2.5) {
@@ -75,7 +88,15 @@ struct Arm7 : ::testing::TestWithParam<const char*> {
   }
 };
 
-TEST_P(Arm7, JacobianMatchesFiniteDifferencesOfForwardKinematics) {
+/// The redundant arms (more joints than task axes): their null space.
+struct RedundantArm : ArmModelOf {
+  void SetUp() override {
+    ArmModelOf::SetUp();
+    ASSERT_GT(m.nj, 6);
+  }
+};
+
+TEST_P(ArmModelOf, JacobianMatchesFiniteDifferencesOfForwardKinematics) {
   for (int trial = 0; trial < 5; ++trial) {
     const VecJ q = randomQ();
     const MatX J = jacobian(q);
@@ -92,7 +113,7 @@ TEST_P(Arm7, JacobianMatchesFiniteDifferencesOfForwardKinematics) {
   }
 }
 
-TEST_P(Arm7, GravityIsGradientOfPotentialEnergyAndTheStaticNewtonEuler) {
+TEST_P(ArmModelOf, GravityIsGradientOfPotentialEnergyAndTheStaticNewtonEuler) {
   for (int trial = 0; trial < 5; ++trial) {
     const VecJ q = randomQ();
     gravity(m, d, q);
@@ -106,15 +127,23 @@ TEST_P(Arm7, GravityIsGradientOfPotentialEnergyAndTheStaticNewtonEuler) {
     rnea(m, d, q, VecJ::Zero(m.nj), VecJ::Zero(m.nj), true);
     EXPECT_LT((d.tau - d.g).cwiseAbs().maxCoeff(), 1e-10);
   }
+  // Without gravity there is nothing to hold.
+  ArmModel m0 = m;
+  m0.gravity.setZero();
+  gravity(m0, d, randomQ());
+  EXPECT_EQ(d.g.cwiseAbs().maxCoeff(), 0.0);
 }
 
-TEST_P(Arm7, MassMatrixIsSymmetricPositiveDefiniteAndMatchesRnea) {
+TEST_P(ArmModelOf, MassMatrixIsSymmetricPositiveDefiniteAndMatchesRnea) {
   for (int trial = 0; trial < 5; ++trial) {
     const VecJ q = randomQ();
     massMatrix(m, d, q);
     const MatX M = d.M;
     EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_EQ(Eigen::LLT<MatX>(M).info(), Eigen::Success);
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatX>(M).eigenvalues().minCoeff(), 0.0);
+    // CRBA and RNEA are different recursions of the same physics: agreement to rounding
+    // (|M qdd| ~ 10 N m, 1e-10 absolute is ~1e5 eps).
     std::uniform_real_distribution<double> u(-5, 5);
     for (int k = 0; k < 3; ++k) {
       VecJ qdd(m.nj);
@@ -125,7 +154,7 @@ TEST_P(Arm7, MassMatrixIsSymmetricPositiveDefiniteAndMatchesRnea) {
   }
 }
 
-TEST_P(Arm7, CoriolisTermsArePassiveAndJdotQdotIsTheJacobiansDerivative) {
+TEST_P(ArmModelOf, CoriolisTermsArePassiveAndJdotQdotIsTheJacobiansDerivative) {
   std::uniform_real_distribution<double> u(-2, 2);
   for (int trial = 0; trial < 5; ++trial) {
     const VecJ q = randomQ();
@@ -141,7 +170,7 @@ TEST_P(Arm7, CoriolisTermsArePassiveAndJdotQdotIsTheJacobiansDerivative) {
   }
 }
 
-TEST_P(Arm7, CartesianInertiaAndTheDynamicallyConsistentInverse) {
+TEST_P(RedundantArm, CartesianInertiaAndTheDynamicallyConsistentInverse) {
   std::uniform_real_distribution<double> u(-3, 3);
   for (int trial = 0; trial < 5; ++trial) {
     regularQ();
@@ -175,7 +204,7 @@ TEST_P(Arm7, CartesianInertiaAndTheDynamicallyConsistentInverse) {
   }
 }
 
-TEST_P(Arm7, KinematicProjectorLeavesNoStaticTaskWrench) {
+TEST_P(RedundantArm, KinematicProjectorLeavesNoStaticTaskWrench) {
   // tau += (I - J^T (J J^T)^-1 J) tau_0: at rest no contact wrench can balance the added torque,
   // so the pressed force is what the law commands (the projection's statics, posture.hpp).
   std::uniform_real_distribution<double> u(-10, 10);
@@ -194,7 +223,7 @@ TEST_P(Arm7, KinematicProjectorLeavesNoStaticTaskWrench) {
   }
 }
 
-TEST_P(Arm7, EffectiveJointInertiaIsTheInverseOfTheInverseDiagonal) {
+TEST_P(ArmModelOf, EffectiveJointInertiaIsTheInverseOfTheInverseDiagonal) {
   for (int trial = 0; trial < 3; ++trial) {
     massMatrix(m, d, randomQ());
     const VecJ I = effectiveJointInertia(d);
@@ -211,8 +240,10 @@ TEST_P(Arm7, EffectiveJointInertiaIsTheInverseOfTheInverseDiagonal) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(SevenJoints, Arm7, ::testing::Values("panda", "awkward"),
-                         [](const auto& p) { return std::string(p.param); });
+const auto kName = [](const auto& p) { return std::string(p.param); };
+INSTANTIATE_TEST_SUITE_P(EveryArm, ArmModelOf, ::testing::Values("dd_arm2", "panda", "awkward"),
+                         kName);
+INSTANTIATE_TEST_SUITE_P(SevenJoints, RedundantArm, ::testing::Values("panda", "awkward"), kName);
 
 TEST(PandaModel, StartPosePutsTheToolOverTheTablePointingDown) {
   const ArmModel m = buildModel(testing::shippedArm("panda"));
