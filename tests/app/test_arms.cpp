@@ -156,7 +156,6 @@ ft::ScenarioRun runShipped(const std::string& file) {
 double meanOf(const ft::ScenarioRun& r, const std::string& col, double t0, double t1) {
   return ft::mean(ft::window(r.log, col, t0, t1));
 }
-int losses(const ft::ScenarioRun& r) { return r.summary.value("contact_losses", -1); }
 
 // impedance and impedance_ss: the comments say contact at 1.4 s without a bounce and a press where
 // the impedance spring in series with the table puts it: K k_e/(K + k_e) times how far the
@@ -176,8 +175,8 @@ TEST(PandaScenarios, ImpedanceLawsPressWhereTheirSpringPutsThem) {
     const double f = meanOf(r, "TrueForc[2]", 3.0, 4.0);
     const double dx = meanOf(r, "RefP[2]", 3.0, 4.0) - meanOf(r, "MezP[2]", 3.0, 4.0);
     std::printf("[panda %s] contact at %.3f s, losses %d, 3-4 s: %.3f N, K dx = %.3f N\n", c.type,
-                t_contact, losses(r), f, c.K * dx);
-    EXPECT_EQ(losses(r), 0) << c.type;
+                t_contact, ft::losses(r), f, c.K * dx);
+    EXPECT_EQ(ft::losses(r), 0) << c.type;
     EXPECT_NEAR(t_contact, 1.4, 0.05) << c.type;
     EXPECT_NEAR(f, c.K * dx, 0.03 * f + 0.1) << c.type;
     EXPECT_NEAR(f, 10.0, 0.5) << c.type;
@@ -203,7 +202,7 @@ TEST(PandaScenarios, PositionLawsPressByStiffnessAndAvoidTheObstacle) {
     std::printf("[panda cartesian_pd] 3-4 s: %.3f N, Kp k_e/(Kp + k_e) RefP_z = %.3f N\n", f,
                 k * pen);
     EXPECT_NEAR(ft::firstTime(r.log, "contact"), 0.5, 0.02);
-    EXPECT_EQ(losses(r), 0);
+    EXPECT_EQ(ft::losses(r), 0);
     EXPECT_NEAR(f, k * pen, 0.03 * f + 0.1);
   }
   {
@@ -320,7 +319,7 @@ TEST(ThirdPartyUrdf, PressesAsItComesAndSaysOnceWhatForcelabChose) {
               ft::firstTime(r.log, "contact"), f, r.result.err.c_str());
   EXPECT_NEAR(ft::firstTime(r.log, "contact"), 0.5, 0.02);
   EXPECT_NEAR(f, 10.0, 0.2);
-  EXPECT_EQ(losses(r), 0);
+  EXPECT_EQ(ft::losses(r), 0);
   EXPECT_EQ(countOf(r.result.err, "forcelab: note: "), 3) << r.result.err;
   EXPECT_EQ(countOf(r.result.err, "the force sensor is at the last link's frame, 'wrist_3_link'"),
             1);
@@ -405,7 +404,7 @@ TEST(ShortArm, FourJointArmPressesOnTheAxesItReachesAndSaysWhichOnce) {
   EXPECT_EQ(countOf(r.result.err, "forcelab: note: "), 1);
   EXPECT_NEAR(ft::firstTime(r.log, "contact"), 0.5, 0.02);
   EXPECT_EQ(r.summary.value("mode_switches", -1), 1);
-  EXPECT_EQ(losses(r), 0);
+  EXPECT_EQ(ft::losses(r), 0);
   EXPECT_NEAR(f, 10.0, 0.2);
   // Its log has four Tau columns.
   EXPECT_TRUE(r.log.col.count("Tau[3]"));

@@ -16,22 +16,12 @@ namespace ft = forcelab::testing;
 namespace {
 
 std::string input(const std::string& entries) { return "input:\n" + entries; }
-std::string z(double t, double d) {
-  char b[96];
-  std::snprintf(b, sizeof b, "  - {t: %g, axes: [0, 0, %g, 0, 0, 0]}\n", t, d);
-  return b;
-}
-
 ft::ScenarioRun run(const std::string& body) {
   ft::TempDir dir("forcelab-finding");
   ft::ScenarioRun r = ft::runScenario(dir, ft::scenarioText(body));
   EXPECT_TRUE(r.result.status == 0 || r.result.status == 3) << r.result.err;
   EXPECT_GT(r.log.rows, 0u) << r.result.err;
   return r;
-}
-int losses(const ft::ScenarioRun& r) { return r.summary.value("contact_losses", -1); }
-bool safetyStop(const ft::ScenarioRun& r) {
-  return r.summary.contains("safety_stop") && !r.summary["safety_stop"].is_null();
 }
 
 }  // namespace
@@ -48,7 +38,7 @@ bool safetyStop(const ft::ScenarioRun& r) {
 // Seen: 0.1-0.8% over four seeds. A proportional law, or a sensor bias, would fail it.
 TEST(Findings, IntegralTracksForceStepsWithoutLosingContact) {
   const auto r = run("duration: 4.9\ncontroller: {type: integral}\n" +
-                     input(z(0, 0.25) + z(2.5, 0.75) + z(3.7, 0.5)));
+                     input(ft::stickZ(0, 0.25) + ft::stickZ(2.5, 0.75) + ft::stickZ(3.7, 0.5)));
   const double t_contact = ft::firstTime(r.log, "contact");
   ASSERT_GT(t_contact, 0.9);
   ASSERT_LT(t_contact, 1.1);  // 5 cm at 0.05 m/s
@@ -65,16 +55,16 @@ TEST(Findings, IntegralTracksForceStepsWithoutLosingContact) {
   }
   // Never off the surface after the first touch (the simulator's own contact signal).
   EXPECT_EQ(ft::contactLossesAfter(r.log, t_contact), 0);
-  EXPECT_EQ(losses(r), 0);
+  EXPECT_EQ(ft::losses(r), 0);
   EXPECT_EQ(r.summary.value("mode_switches", -1), 1);
-  EXPECT_FALSE(safetyStop(r));
+  EXPECT_FALSE(ft::safetyStopped(r));
 }
 
 // Paper sec. 7: proportional control "had a large steady state error which cannot be eliminated";
 // with less accurate actuators (torque_scale s < 1) the error grows. Statics at rest:
 // f_z = (s (1 + Kfp) f_c + r_z) / (1 + s Kfp) with r = -(1 - s) J^-T g, the gravity torque the
-// actuators fail to deliver, seen at the tool (test_press_findings checks the number). Here only the
-// ordering and a clear growth: |e| at s = 0.85 and 0.75 above 1 N and growing by > 1 N per step
+// actuators fail to deliver, seen at the tool (test_press_findings checks the number). Here only
+// the ordering and a clear growth: |e| at s = 0.85 and 0.75 above 1 N and growing by > 1 N per step
 // (seen 0.09, 14.6, 28.0 N: the gravity deficit dominates), while s = 1 stays within 0.3 N (3%:
 // the only error left is the sensor's weight compensation, ~0.05 N, and the noise wander), and no
 // run ends in a safety stop. (At s = 0.7 the light wrist's gravity deficit tilts the tool by
@@ -86,13 +76,14 @@ TEST(Findings, ProportionalErrorGrowsAsActuatorsGetLessAccurate) {
   for (int i = 0; i < 3; ++i) {
     char b[64];
     std::snprintf(b, sizeof b, "actuator: {torque_scale: %g}\n", scales[i]);
-    const auto r = run("duration: 2.5\n" + std::string(b) +
-                       "controller: {type: proportional, gains: {Kfp: 0.5}}\n" + input(z(0, 0.5)));
+    const auto r =
+        run("duration: 2.5\n" + std::string(b) +
+            "controller: {type: proportional, gains: {Kfp: 0.5}}\n" + input(ft::stickZ(0, 0.5)));
     const double f = ft::mean(ft::window(r.log, "TrueForc[2]", 2.0, 2.5));
     err[i] = std::abs(10.0 - f);
     std::printf("[proportional] torque_scale %.2f: TrueForc %.3f N, |error| %.3f N\n", scales[i], f,
                 err[i]);
-    EXPECT_FALSE(safetyStop(r)) << "torque_scale " << scales[i];
+    EXPECT_FALSE(ft::safetyStopped(r)) << "torque_scale " << scales[i];
   }
   EXPECT_LT(err[0], 0.3);
   EXPECT_GT(err[1], 1.0);
@@ -114,7 +105,8 @@ TEST(Findings, ProportionalOvershootAndOscillationGrowWithKfp) {
   for (int i = 0; i < 3; ++i) {
     char b[96];
     std::snprintf(b, sizeof b, "controller: {type: proportional, gains: {Kfp: %g}}\n", gains[i]);
-    const auto r = run("duration: 3.0\n" + std::string(b) + input(z(0, 0.25) + z(2.0, 0.75)));
+    const auto r = run("duration: 3.0\n" + std::string(b) +
+                       input(ft::stickZ(0, 0.25) + ft::stickZ(2.0, 0.75)));
     const double pre = ft::mean(ft::window(r.log, "TrueForc[2]", 1.6, 2.0));
     const double ss = ft::mean(ft::window(r.log, "TrueForc[2]", 2.6, 3.0));
     const double peak = ft::maxOf(ft::window(r.log, "TrueForc[2]", 2.0, 2.6));
@@ -125,7 +117,7 @@ TEST(Findings, ProportionalOvershootAndOscillationGrowWithKfp) {
     ring[i] = std::sqrt(s2 / static_cast<double>(w.size()));
     std::printf(
         "[proportional] Kfp %.1f: overshoot %.1f%%, ringing RMS %.3f N, contact losses %d\n",
-        gains[i], os[i], ring[i], losses(r));
+        gains[i], os[i], ring[i], ft::losses(r));
     EXPECT_NEAR(ss, 15, 0.5);  // s = 1: P settles on the reference
   }
   EXPECT_GT(os[1], os[0] + 5);
@@ -145,9 +137,9 @@ struct Steady {
 // 1 s for every stable law here).
 Steady steady(const std::string& controller, const std::string& extra = "", int seed = 1) {
   const auto r = run("duration: 3.0\nseed: " + std::to_string(seed) + "\n" + extra +
-                     "controller: " + controller + "\n" + input(z(0, 0.5)));
+                     "controller: " + controller + "\n" + input(ft::stickZ(0, 0.5)));
   const auto w = ft::window(r.log, "TrueForc[2]", 1.5, 3.0);
-  return {ft::stddev(w), ft::mean(w), losses(r), safetyStop(r)};
+  return {ft::stddev(w), ft::mean(w), ft::losses(r), ft::safetyStopped(r)};
 }
 }  // namespace
 
@@ -222,8 +214,8 @@ TEST(Findings, EnoughDerivativeGainDestabilisesTheContact) {
 // follows a ramp after a ~1/Kfi transient) and the 0.1 N noise on a 5 N/s slope (0.02 s per
 // sample, averaged over 360 samples) bias the fit by a few ms.
 TEST(Findings, LowerFilterPoleMakesFilterForcTrailMezForc) {
-  std::string in = z(0, 0.25);
-  for (int k = 1; k <= 40; ++k) in += z(2.0 + 0.05 * k, 0.25 + 0.0125 * k);
+  std::string in = ft::stickZ(0, 0.25);
+  for (int k = 1; k <= 40; ++k) in += ft::stickZ(2.0 + 0.05 * k, 0.25 + 0.0125 * k);
   for (const double a : {10.0, 2.5}) {
     char b[64];
     std::snprintf(b, sizeof b, "filters: {force_cutoff: %g}\n", a);
@@ -305,7 +297,7 @@ TEST(Findings, LongVelocityWindowDestabilisesStiffContact) {
                   "filters: {velocity_window: [%d, %d, %d, 3, 3, 3]}\n",
                   n, n, n);
     return run("duration: 3.0\n" + std::string(b) +
-               "controller: {type: proportional, gains: {Kfp: 0.5}}\n" + input(z(0, 0.1)));
+               "controller: {type: proportional, gains: {Kfp: 0.5}}\n" + input(ft::stickZ(0, 0.1)));
   };
   const auto s = go(3);
   const auto l = go(15);
@@ -318,12 +310,12 @@ TEST(Findings, LongVelocityWindowDestabilisesStiffContact) {
   std::printf(
       "[stiff contact] n = 3: std %.3f N mean %.2f, late losses %d, stop %d; n = 15: std "
       "%.3f N mean %.2f, late losses %d, stop %d (contact at %.2f / %.2f s)\n",
-      ft::stddev(ws), ft::mean(ws), late_s, safetyStop(s), ft::stddev(wl), ft::mean(wl), late_l,
-      safetyStop(l), t_s, t_l);
-  EXPECT_FALSE(safetyStop(s));
+      ft::stddev(ws), ft::mean(ws), late_s, ft::safetyStopped(s), ft::stddev(wl), ft::mean(wl),
+      late_l, ft::safetyStopped(l), t_s, t_l);
+  EXPECT_FALSE(ft::safetyStopped(s));
   EXPECT_EQ(late_s, 0);
   EXPECT_NEAR(ft::mean(ws), 10, 1.0);
-  EXPECT_TRUE(safetyStop(l) || late_l > 0 || ft::stddev(wl) > 3 * ft::stddev(ws));
+  EXPECT_TRUE(ft::safetyStopped(l) || late_l > 0 || ft::stddev(wl) > 3 * ft::stddev(ws));
 }
 
 // ---- d. second-order impedance without dynamics = proportional force control ------------------
@@ -345,14 +337,14 @@ TEST(Findings, ImpedanceSteadyStateIsProportionalForceControl) {
     }
   }
   for (const char* type : {"impedance_ss", "impedance"}) {
-    const auto r =
-        run("duration: 3.0\ncontroller: {type: " + std::string(type) +
-            ", gains: {K: [1000, 1000, 1000, 10, 10, 10]}}\n" + input(z(0, 0.5) + z(0.6, 0)));
+    const auto r = run("duration: 3.0\ncontroller: {type: " + std::string(type) +
+                       ", gains: {K: [1000, 1000, 1000, 10, 10, 10]}}\n" +
+                       input(ft::stickZ(0, 0.5) + ft::stickZ(0.6, 0)));
     const double fm = ft::mean(ft::window(r.log, "TrueForc[2]", 2.5, 3.0));
     const double dx = ft::mean(ft::window(r.log, "RefP[2]", 2.5, 3.0)) -
                       ft::mean(ft::window(r.log, "MezP[2]", 2.5, 3.0));
     std::printf("[impedance] %s: TrueForc %.3f N, K dx = %.3f N (dx %.2f mm), losses %d\n", type,
-                fm, 1000 * dx, 1e3 * dx, losses(r));
+                fm, 1000 * dx, 1e3 * dx, ft::losses(r));
     EXPECT_GT(fm, 2.0);  // actually pressing
     EXPECT_NEAR(fm, 1000 * dx, 0.03 * fm + 0.1);
     if (std::string(type) == "impedance_ss") {
@@ -361,7 +353,7 @@ TEST(Findings, ImpedanceSteadyStateIsProportionalForceControl) {
       std::snprintf(b, sizeof b, "teleop: {max_force: %.4f}\n", fm / 0.5);
       const auto p =
           run("duration: 3.0\n" + std::string(b) +
-              "controller: {type: proportional, gains: {Kfp: 0.5}}\n" + input(z(0, 0.5)));
+              "controller: {type: proportional, gains: {Kfp: 0.5}}\n" + input(ft::stickZ(0, 0.5)));
       const double fp = ft::mean(ft::window(p.log, "TrueForc[2]", 2.5, 3.0));
       EXPECT_NEAR(fp, fm, 0.03 * fm + 0.1);
     }
@@ -384,7 +376,7 @@ TEST(Findings, ImpactControlSticksWhereProportionalAndIntegralBounce) {
     auto go = [seed](const std::string& type) {
       return run("duration: 2.0\nseed: " + std::to_string(seed) +
                  "\nsurface: {stiffness: 3.0e4}\ncontroller: {type: " + type + "}\n" +
-                 input(z(0, 0.5)));
+                 input(ft::stickZ(0, 0.5)));
     };
     const auto p = go("proportional");
     const auto i = go("integral");
@@ -401,7 +393,7 @@ TEST(Findings, ImpactControlSticksWhereProportionalAndIntegralBounce) {
     EXPECT_EQ(ft::contactLossesAfter(m.log, 0), 0);
     EXPECT_EQ(losses(m), 0);
     EXPECT_NEAR(fm, 10, 0.3);
-    EXPECT_FALSE(safetyStop(m));
+    EXPECT_FALSE(ft::safetyStopped(m));
   }
 }
 
@@ -416,7 +408,7 @@ TEST(Findings, ImpactControlOnAStifferTableBouncesTooButLeast) {
     auto go = [seed](const std::string& type) {
       return run("duration: 2.0\nseed: " + std::to_string(seed) +
                  "\nsurface: {stiffness: 1.0e5}\ncontroller: {type: " + type + "}\n" +
-                 input(z(0, 0.5)));
+                 input(ft::stickZ(0, 0.5)));
     };
     const int lp = ft::contactLossesAfter(go("proportional").log, 0);
     const int li = ft::contactLossesAfter(go("integral").log, 0);
@@ -431,7 +423,7 @@ TEST(Findings, ImpactControlOnAStifferTableBouncesTooButLeast) {
     EXPECT_LT(lm, li) << seed;
     EXPECT_LT(lm, lp) << seed;
     EXPECT_NEAR(fm, 10, 0.3) << seed;
-    EXPECT_FALSE(safetyStop(m)) << seed;
+    EXPECT_FALSE(ft::safetyStopped(m)) << seed;
   }
 }
 
@@ -464,7 +456,7 @@ TEST(Findings, FasterControlRateShrinksImpactOvershoot) {
         run("duration: 1.0\nsurface: {stiffness: 1.0e5}\nrates: " + std::string(r.rates) +
             "\nsafety: {max_force: 2000}\ncontroller: {type: proportional, gains: "
             "{Kfp: 5}}\n" +
-            input(z(0, 0.5)));
+            input(ft::stickZ(0, 0.5)));
     const double t0 = ft::firstTime(o.log, "contact");
     ASSERT_GT(t0, 0) << r.rates;
     r.peak = ft::maxOf(ft::window(o.log, "TrueForc[2]", t0, t0 + 0.4));

@@ -27,12 +27,6 @@ const std::string kArm =
     "/arms/panda.urdf, q0: [0.0, -0.4888, 0.0, -2.4342, 0.0, 1.9454, 0.7854]}\n";
 const std::string kSurface = "position: [0.4, 0, 0.3], size: [0.5, 0.6, 0.05]";
 
-std::string z(double t, double d) {
-  char b[96];
-  std::snprintf(b, sizeof b, "  - {t: %g, axes: [0, 0, %g, 0, 0, 0]}\n", t, d);
-  return b;
-}
-
 ft::ScenarioRun run(const std::string& body, const std::string& surface_extra = "") {
   ft::TempDir dir("forcelab-panda-finding");
   const ft::ScenarioRun r =
@@ -40,10 +34,6 @@ ft::ScenarioRun run(const std::string& body, const std::string& surface_extra = 
   EXPECT_TRUE(r.result.status == 0 || r.result.status == 3) << r.result.err;
   EXPECT_GT(r.log.rows, 0u) << r.result.err;
   return r;
-}
-int losses(const ft::ScenarioRun& r) { return r.summary.value("contact_losses", -1); }
-bool stopped(const ft::ScenarioRun& r) {
-  return r.summary.contains("safety_stop") && !r.summary["safety_stop"].is_null();
 }
 
 }  // namespace
@@ -53,8 +43,8 @@ bool stopped(const ft::ScenarioRun& r) {
 // step (the slow pole ~ Kfi = 6/s leaves e^-4 of the step 0.7 s after it; noise averages to
 // ~0.05 N). Seen within 0.3%. No contact loss after the first touch, one switch.
 TEST(PandaFindings, IntegralTracksForceStepsWithZeroError) {
-  const auto r = run("duration: 4.9\ncontroller: {type: integral}\ninput:\n" + z(0, 0.25) +
-                     z(2.5, 0.75) + z(3.7, 0.5));
+  const auto r = run("duration: 4.9\ncontroller: {type: integral}\ninput:\n" + ft::stickZ(0, 0.25) +
+                     ft::stickZ(2.5, 0.75) + ft::stickZ(3.7, 0.5));
   const double t_contact = ft::firstTime(r.log, "contact");
   ASSERT_GT(t_contact, 0.9);
   ASSERT_LT(t_contact, 1.1);  // 5 cm at 0.05 m/s
@@ -69,7 +59,7 @@ TEST(PandaFindings, IntegralTracksForceStepsWithZeroError) {
   }
   EXPECT_EQ(ft::contactLossesAfter(r.log, t_contact), 0);
   EXPECT_EQ(r.summary.value("mode_switches", -1), 1);
-  EXPECT_FALSE(stopped(r));
+  EXPECT_FALSE(ft::safetyStopped(r));
 }
 
 // Sec. 7 / Fig. 14 and eq. 1: with actuators that deliver s times the commanded torque,
@@ -91,9 +81,10 @@ TEST(PandaFindings, ProportionalErrorMatchesEquation1AndGrowsWithActuatorInaccur
     const double s = scales[i];
     char b[64];
     std::snprintf(b, sizeof b, "actuator: {torque_scale: %g}\n", s);
-    const auto r = run("duration: 2.5\n" + std::string(b) +
-                       "controller: {type: proportional, gains: {Kfp: 0.5}}\ninput:\n" + z(0, 0.5));
-    EXPECT_FALSE(stopped(r)) << s;
+    const auto r =
+        run("duration: 2.5\n" + std::string(b) +
+            "controller: {type: proportional, gains: {Kfp: 0.5}}\ninput:\n" + ft::stickZ(0, 0.5));
+    EXPECT_FALSE(ft::safetyStopped(r)) << s;
     const double f = ft::mean(ft::window(r.log, "TrueForc[2]", 2.0, 2.5));
     err[i] = std::abs(fc - f);
     if (s != 0.85) {
@@ -137,7 +128,7 @@ TEST(PandaFindings, ProportionalErrorMatchesEquation1AndGrowsWithActuatorInaccur
   const auto i =
       run("duration: 2.5\nactuator: {torque_scale: 0.75}\ncontroller: {type: "
           "integral}\ninput:\n" +
-          z(0, 0.5));
+          ft::stickZ(0, 0.5));
   EXPECT_NEAR(ft::mean(ft::window(i.log, "TrueForc[2]", 2.0, 2.5)), fc, 0.2);
 }
 
@@ -148,7 +139,7 @@ TEST(PandaFindings, HybridSwitchChangesModeOnceUnderNoise) {
   for (int seed = 1; seed <= 2; ++seed) {
     const auto r =
         run("duration: 3.0\nseed: " + std::to_string(seed) +
-            "\nsensor: {noise: 0.1}\ncontroller: {type: integral}\ninput:\n" + z(0, 0.25));
+            "\nsensor: {noise: 0.1}\ncontroller: {type: integral}\ninput:\n" + ft::stickZ(0, 0.25));
     EXPECT_EQ(r.summary.value("mode_switches", -1), 1);
     const auto& sh = r.log["SHybrid[2]"];
     int transitions = 0;
@@ -156,7 +147,7 @@ TEST(PandaFindings, HybridSwitchChangesModeOnceUnderNoise) {
     EXPECT_EQ(transitions, 1);
     EXPECT_EQ(sh.front(), 0);
     EXPECT_EQ(sh.back(), 1);
-    EXPECT_EQ(losses(r), 0);
+    EXPECT_EQ(ft::losses(r), 0);
   }
 }
 
@@ -176,7 +167,7 @@ TEST(PandaFindings, ImpactControlSticksWhereProportionalAndIntegralBounce) {
   for (int seed = 1; seed <= 3; ++seed) {
     auto go = [&](const std::string& controller) {
       return run("duration: 3.0\nseed: " + std::to_string(seed) + "\ncontroller: " + controller +
-                     "\ninput:\n" + z(0, 0.5),
+                     "\ninput:\n" + ft::stickZ(0, 0.5),
                  ", stiffness: 3.0e4");
     };
     const auto p = go("{type: proportional, gains: {" + kv + "}}");
@@ -193,6 +184,6 @@ TEST(PandaFindings, ImpactControlSticksWhereProportionalAndIntegralBounce) {
     EXPECT_GE(ft::contactLossesAfter(i.log, 0), 1);
     EXPECT_EQ(ft::contactLossesAfter(m.log, 0), 0);
     EXPECT_NEAR(fm, 10, 0.5);
-    EXPECT_FALSE(stopped(m));
+    EXPECT_FALSE(ft::safetyStopped(m));
   }
 }

@@ -270,4 +270,17 @@ inline int contactLossesAfter(const Log& log, double t0) {
   return n;
 }
 
+/// A scenario input entry: at time t, the z deflection d and every other axis at rest.
+inline std::string stickZ(double t, double d) {
+  char b[96];
+  std::snprintf(b, sizeof b, "  - {t: %g, axes: [0, 0, %g, 0, 0, 0]}\n", t, d);
+  return b;
+}
+/// summary.json's contact losses (-1 when absent).
+inline int losses(const ScenarioRun& r) { return r.summary.value("contact_losses", -1); }
+/// Whether the run ended in a safety stop (summary.json's safety_stop is not null).
+inline bool safetyStopped(const ScenarioRun& r) {
+  return r.summary.contains("safety_stop") && !r.summary["safety_stop"].is_null();
+}
+
 }  // namespace forcelab::testing
