@@ -67,11 +67,8 @@ struct RunResult {
   std::string out;  // stdout
 };
 
-/// Runs forcelab with `args` (already shell-quoted as needed).
-inline RunResult runForcelab(const std::string& args, const std::string& env_prefix = "") {
-  TempDir io("forcelab-io");
-  const std::string cmd = env_prefix + " '" + forcelabBin() + "' " + args + " >'" + io.file("out") +
-                          "' 2>'" + io.file("err") + "'";
+/// Runs the shell command `cmd` with stdout and stderr captured into `io`'s files.
+inline RunResult runCaptured(const TempDir& io, const std::string& cmd) {
   const int rc = std::system(cmd.c_str());
   RunResult r;
   if (WIFEXITED(rc)) {
@@ -84,22 +81,19 @@ inline RunResult runForcelab(const std::string& args, const std::string& env_pre
   return r;
 }
 
+/// Runs forcelab with `args` (already shell-quoted as needed).
+inline RunResult runForcelab(const std::string& args, const std::string& env_prefix = "") {
+  TempDir io("forcelab-io");
+  return runCaptured(io, env_prefix + " '" + forcelabBin() + "' " + args + " >'" + io.file("out") +
+                             "' 2>'" + io.file("err") + "'");
+}
+
 /// Runs a shell command line (/bin/sh -c) with stdout and stderr captured; `status` is the shell's
 /// exit status (a process the shell waited for and that died of signal N gives 128 + N).
 inline RunResult runShell(const std::string& command) {
   TempDir io("forcelab-io");
-  const std::string cmd =
-      "{ " + command + "\n} >'" + io.file("out") + "' 2>'" + io.file("err") + "'";
-  const int rc = std::system(cmd.c_str());
-  RunResult r;
-  if (WIFEXITED(rc)) {
-    r.status = WEXITSTATUS(rc);
-  } else if (WIFSIGNALED(rc)) {
-    r.signal = WTERMSIG(rc);
-  }
-  r.out = readText(io.file("out"));
-  r.err = readText(io.file("err"));
-  return r;
+  return runCaptured(io,
+                     "{ " + command + "\n} >'" + io.file("out") + "' 2>'" + io.file("err") + "'");
 }
 
 /// `s` quoted for the shell.
