@@ -2,10 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <stdexcept>
 #include <string>
 
 #include "app/config/scenario_keys.hpp"
 #include "app/config/validate.hpp"
+#include "app/config/yaml_load.hpp"
 #include "app/runtime/simulation.hpp"
 #include "control/model/arm_model.hpp"
 #include "control/strategies/strategy.hpp"
@@ -94,8 +96,14 @@ py::object toPython(const YAML::Node& n) {
 }  // namespace
 
 py::dict scenarioValues(const app::Scenario& sc) {
-  // Every key the scenario sets, through the key table's own writer (the one loop over its rows).
-  py::dict d = toPython(YAML::Load(app::scenarioYaml(sc, ""))).cast<py::dict>();
+  // Every key the scenario sets, through the key table's own writer (the one loop over its rows),
+  // read back by the one bounded YAML reader every YAML of the program goes through.
+  app::YamlLimits lim;
+  lim.marks = false;
+  app::ConfigError err;
+  const auto node = app::loadYamlText(app::scenarioYaml(sc, ""), "<scenario values>", lim, err);
+  if (!node) throw std::runtime_error(err.str());
+  py::dict d = toPython(*node).cast<py::dict>();
   // What a run starts with where the file may leave it to the arm: every gain of the strategy
   // (app::startParams), and the frames the loader chose.
   py::dict controller = d.contains("controller") ? py::dict(d["controller"]) : py::dict();
