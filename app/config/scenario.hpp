@@ -53,12 +53,21 @@ struct Rates {
 
 /// The DD Arm II's start pose of the shipped scenarios: tool 5 cm above the table, pointing down.
 control::VecJ ddArmQ0();
+/// The URDF robot name of the DD Arm II (assets/arms/ddarm2.urdf): the one arm whose start pose
+/// without arm.q0 is a fixed one, ddArmQ0().
+inline constexpr std::string_view kDdArmName = "ddarm2";
+/// m: where a start pose without arm.q0 puts the tool point, above the surface's centre.
+inline constexpr double kStartHeight = 0.05;
 
 struct ArmConfig {
   std::string model = "assets/arms/ddarm2.urdf";  // as written in the file
   std::string model_path;                         // resolved absolute path
-  /// rad, one per joint of the URDF; default: ddArmQ0() for a six-joint arm, zeros otherwise.
+  /// rad, one per joint of the URDF. Default: ddArmQ0() on the DD Arm II; on any other arm the
+  /// pose that puts the tool point kStartHeight above the surface's centre, pointing into it
+  /// (control::startPoseAbove, inverse kinematics on the arm's model).
   control::VecJ q0;
+  /// Set when q0 was solved for (no arm.q0): what forcelab chose, one line for the fronts.
+  std::string q0_notice;
   /// What the URDF loader is asked for: the sensor and tool frames (empty: the loader chooses)
   /// and the radius of the contact tip it adds to an end effector without one.
   ArmRequest request;

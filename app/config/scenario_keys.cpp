@@ -11,6 +11,7 @@
 #include "app/config/key_table.hpp"
 #include "app/config/urdf_loader.hpp"
 #include "app/config/yaml_load.hpp"
+#include "control/model/start_pose.hpp"
 #include "control/sensing/filters.hpp"
 
 namespace forcelab::app {
@@ -278,7 +279,9 @@ inline constexpr std::array kScenarioRows = {
            "an existing URDF file")
         .phased(0),
     row<S>("arm.q0", Joints<S>{AT(S, arm.q0)},
-           "rad, start joint angles (default: the DD Arm II's pose on six joints, zeros otherwise)",
+           "rad, start joint angles (default on the DD Arm II: its shipped pose; on any other arm: "
+           "the tool point 5 cm above the surface's centre, pointing into it, by inverse "
+           "kinematics)",
            {}, closed(-kTwoPi, kTwoPi, "rad")),
     row<S>("arm.sensor_frame", Text<S>{AT(S, arm.request.sensor_frame), "a link name", true},
            "URDF link of the force sensor (ft_sensor)", "a link after the last moving joint")
@@ -408,6 +411,10 @@ constexpr std::span<const Row<S>> kRows(kScenarioRows.data(), kScenarioRows.size
 
 /// After the arm's file and frames: the URDF loads (its joint count sizes what follows) and q0
 /// takes its default.
+bool isDdArm(const control::ArmDescription& a) {
+  return a.name == kDdArmName && a.joints_count() == 6;
+}
+
 void loadArm(Scenario& s, Ctx& c) {
   const bool given = c.lines && c.lines->count("arm.model") > 0;
   const int line = c.lineOf("arm.model");
@@ -425,7 +432,44 @@ void loadArm(Scenario& s, Ctx& c) {
   // come first, since the scenario chose that file and its frames.
   if (!s.arm.desc) throw cfg::Fail{"arm.model", line, err};
   const int n = s.arm.joints();
-  s.arm.q0 = n == 6 ? ddArmQ0() : control::VecJ::Zero(n);
+  s.arm.q0 = isDdArm(*s.arm.desc) ? ddArmQ0() : control::VecJ::Zero(n);
+}
+
+/// Without arm.q0, an arm other than the DD Arm II starts where inverse kinematics on its model
+/// puts the tool point kStartHeight above the surface's centre, pointing into it (after the
+/// surface keys: the pose depends on where the surface is).
+void defaultStartPose(Scenario& s, const Ctx& c) {
+  s.arm.q0_notice.clear();
+  if ((c.lines && c.lines->count("arm.q0") > 0) || isDdArm(*s.arm.desc)) return;
+  control::StartPoseGoal goal;
+  goal.X_WS = physics::taskFrame(s.surface);
+  goal.half_u = 0.5 * s.surface.size.x();
+  goal.half_v = 0.5 * s.surface.size.y();
+  goal.height = kStartHeight;
+  const control::StartPose pose = control::startPoseAbove(control::buildModel(*s.arm.desc), goal);
+  char buf[320];
+  if (!pose.found) {
+    std::snprintf(buf, sizeof buf,
+                  "found none, and no pose of the arm '%s' puts its tool point %g m above the "
+                  "surface's centre with the arm clear of the surface (the nearest is %.3f m off); "
+                  "allowed: arm.q0, one angle per joint (rad), a pose that reaches the surface",
+                  s.arm.desc->name.c_str(), kStartHeight, pose.miss);
+    throw cfg::Fail{"arm.q0", c.lineOf("arm.model", c.lineOf("arm")), buf};
+  }
+  s.arm.q0 = pose.q;
+  std::string q = "[";
+  for (int j = 0; j < pose.q.size(); ++j) {
+    std::snprintf(buf, sizeof buf, "%s%.4f", j ? ", " : "", pose.q[j]);
+    q += buf;
+  }
+  q += "]";
+  std::snprintf(
+      buf, sizeof buf,
+      "no arm.q0: the start pose %s puts the tool point %g m above the surface's "
+      "centre%s (inverse kinematics; give arm.q0 to choose another)",
+      q.c_str(), kStartHeight,
+      pose.tilt < 1e-3 ? ", pointing into it" : ", as near to pointing into it as it can");
+  s.arm.q0_notice = buf;
 }
 
 void ratesAgree(const Scenario& s, const Ctx& c) {
@@ -517,6 +561,7 @@ void afterPhase(int phase, Scenario& s, Ctx& c) {
   if (phase == 0) {
     loadArm(s, c);
   } else if (phase == 1) {
+    defaultStartPose(s, c);
     ratesAgree(s, c);
     hysteresis(s, c);
     unloadBelowLimit(s, c);

@@ -185,6 +185,7 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
     sim->joint_inertia_ = control::effectiveJointInertia(d);
   }
   sim->notices_ = sim->arm_->notices;
+  if (!sc.arm.q0_notice.empty()) sim->notices_.push_back(sc.arm.q0_notice);
 
   // The plant.
   physics::WorldConfig wc;

@@ -13,6 +13,7 @@
 #include "app/runtime/simulation.hpp"
 #include "common/arms.hpp"
 #include "common/run_forcelab.hpp"
+#include "control/model/start_pose.hpp"
 
 namespace ft = forcelab::testing;
 using namespace forcelab;
@@ -339,6 +340,118 @@ TEST(ThirdPartyUrdf, PressesAsItComesAndSaysOnceWhatForcelabChose) {
   EXPECT_EQ(r2.result.status, 0) << r2.result.err;
   EXPECT_NE(r2.result.err.find("end of the chain, link 'wrist_3_link'"), std::string::npos)
       << r2.result.err;
+}
+
+// ---- the start pose without arm.q0 --------------------------------------------------------------
+
+/// Parses `yaml` (written into `dir`, so a relative URDF path resolves there).
+app::Scenario parseIn(const ft::TempDir& dir, const std::string& yaml, std::string* err = nullptr) {
+  const std::string path = dir.file("scenario.yaml");
+  app::ScenarioError e;
+  auto sc = app::parseScenarioText(yaml, path, ft::assetDir(), e);
+  if (err != nullptr) *err = sc ? std::string() : e.str();
+  if (!sc && err == nullptr) ADD_FAILURE() << e.str();
+  return sc ? *sc : app::Scenario{};
+}
+
+std::string fourJointUrdf();
+
+// Without arm.q0, every arm but the DD Arm II starts where inverse kinematics on its own model
+// puts the tool point 5 cm above the surface's centre, its z axis into the surface. Checked on
+// three arms of three joint counts (the UR5-style six, the four-joint arm, the redundant
+// seven-joint Panda) by forward kinematics of the parsed q0: the tool point within 1e-6 m of the
+// goal (kStartPoseTolerance: the solver stops at a tenth of it) and the tool's z axis within
+// 1e-6 rad of the surface's +z (the solver's tilt tolerance), every angle within its URDF limits,
+// and one notice saying what forcelab chose.
+TEST(StartPose, WithoutQ0AnArmStartsWithItsToolAboveTheSurfaceCentrePointingIntoIt) {
+  ft::TempDir dir("forcelab-q0");
+  ft::writeText(dir.file("ur5_style.urdf"), ur5StyleUrdf());
+  ft::writeText(dir.file("four.urdf"), fourJointUrdf());
+  const std::string cases[] = {
+      "arm: {model: ur5_style.urdf, tool_frame: tool0}\n"
+      "surface: {position: [0.4, 0.1, 0.2], size: [0.4, 0.4, 0.05]}\n",
+      "arm: {model: four.urdf}\nsurface: {position: [0.6, 0, 0.25], size: [0.4, 0.4, 0.05]}\n",
+      "arm: {model: assets/arms/panda.urdf}\n"
+      "surface: {position: [0.4, 0, 0.3], size: [0.5, 0.6, 0.05]}\n",
+  };
+  for (const std::string& yaml : cases) {
+    SCOPED_TRACE(yaml);
+    const app::Scenario sc = parseIn(dir, yaml);
+    ASSERT_TRUE(sc.arm.desc);
+    const control::ArmModel m = control::buildModel(*sc.arm.desc);
+    control::ArmData d = control::makeData(m);
+    ASSERT_EQ(sc.arm.q0.size(), m.nj);
+    control::forwardKinematics(m, d, sc.arm.q0);
+    const control::Iso3 X_WS = physics::taskFrame(sc.surface);
+    const control::Vec3 goal = X_WS * control::Vec3(0, 0, -app::kStartHeight);
+    EXPECT_LT((d.tool_pose.translation() - goal).norm(), control::kStartPoseTolerance);
+    const double tilt =
+        std::acos(std::min(1.0, d.tool_pose.linear().col(2).dot(X_WS.linear().col(2))));
+    EXPECT_LT(tilt, 1e-6);
+    for (int j = 0; j < m.nj; ++j) {
+      EXPECT_GE(sc.arm.q0[j], sc.arm.desc->joints[static_cast<std::size_t>(j)].lower);
+      EXPECT_LE(sc.arm.q0[j], sc.arm.desc->joints[static_cast<std::size_t>(j)].upper);
+    }
+    EXPECT_NE(sc.arm.q0_notice.find("no arm.q0: the start pose ["), std::string::npos);
+    EXPECT_NE(sc.arm.q0_notice.find("pointing into it (inverse kinematics"), std::string::npos);
+  }
+}
+
+// The DD Arm II keeps its shipped pose (its scenarios' logs stay byte for byte), and that pose is
+// the rule's goal on it: the tool point 5 cm above the default table's centre, pointing down.
+// ddArmQ0 is written to 4 decimals (5e-5 rad, times the arm's reach of about 1 m: 0.1 mm), so its
+// tool point lies within 0.5 mm of the goal and its z axis within 1e-3 rad of down.
+TEST(StartPose, TheDdArmKeepsItsShippedPoseWhichMeetsTheSameGoal) {
+  ft::TempDir dir("forcelab-q0");
+  const app::Scenario sc = parseIn(dir, "arm: {model: assets/arms/ddarm2.urdf}\n");
+  EXPECT_EQ(sc.arm.q0, app::ddArmQ0());
+  EXPECT_TRUE(sc.arm.q0_notice.empty());
+  const control::ArmModel m = control::buildModel(*sc.arm.desc);
+  control::ArmData d = control::makeData(m);
+  control::forwardKinematics(m, d, sc.arm.q0);
+  const control::Iso3 X_WS = physics::taskFrame(sc.surface);
+  EXPECT_LT((d.tool_pose.translation() - X_WS * control::Vec3(0, 0, -app::kStartHeight)).norm(),
+            5e-4);
+  EXPECT_GT(d.tool_pose.linear().col(2).dot(X_WS.linear().col(2)), std::cos(1e-3));
+}
+
+// A surface no pose reaches (4 m away from an arm of 1 m reach) is one message naming the key.
+TEST(StartPose, ASurfaceOutOfReachIsOneMessageAskingForQ0) {
+  ft::TempDir dir("forcelab-q0");
+  ft::writeText(dir.file("ur5_style.urdf"), ur5StyleUrdf());
+  std::string err;
+  parseIn(dir, "arm: {model: ur5_style.urdf}\nsurface: {position: [4, 0, 0.2]}\n", &err);
+  EXPECT_NE(err.find("arm.q0"), std::string::npos) << err;
+  EXPECT_NE(err.find("no pose of the arm 'ur5_style' puts its tool point 0.05 m above the "
+                     "surface's centre"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+}
+
+// The UR5-style URDF as it comes, with no start pose at all: it starts above the table and
+// presses as with the hand-chosen q0 above (the same checks and tolerances: contact within
+// 0.02 s of 0.5 s, 5 cm at 0.1 m/s; the 2-3 s mean within 0.2 N of 10 N; no contact loss), and
+// says once which pose it chose.
+TEST(ThirdPartyUrdf, WithoutQ0StartsAboveTheTableAndPresses) {
+  ft::TempDir dir("forcelab-ur5");
+  ft::writeText(dir.file("ur5_style.urdf"), ur5StyleUrdf());
+  const auto r =
+      ft::runScenario(dir,
+                      "duration: 3.0\narm: {model: ur5_style.urdf, tool_frame: tool0}\n"
+                      "surface: {position: [0.4, 0.1, 0.2], size: [0.4, 0.4, 0.05]}\n"
+                      "controller: {type: integral, gains: {Kv: [20, 20, 100, 0.05, 0.05, 0.005], "
+                      "Kp: [500, 500, 500, 1, 1, 0.1]}}\ninput:\n" +
+                          zInput(0, 0.5));
+  ASSERT_EQ(r.result.status, 0) << r.result.err;
+  const double f = meanOf(r, "TrueForc[2]", 2.0, 3.0);
+  std::printf("[third-party, no q0] contact at %.3f s, 2-3 s: %.3f N\n",
+              ft::firstTime(r.log, "contact"), f);
+  EXPECT_NEAR(ft::firstTime(r.log, "contact"), 0.5, 0.02);
+  EXPECT_NEAR(f, 10.0, 0.2);
+  EXPECT_EQ(losses(r), 0);
+  EXPECT_EQ(countOf(r.result.err, "forcelab: note: no arm.q0: the start pose ["), 1)
+      << r.result.err;
 }
 
 // ---- fewer than six joints ----------------------------------------------------------------------

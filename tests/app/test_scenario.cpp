@@ -597,10 +597,13 @@ TEST(Scenario, JointCountComesFromTheUrdf) {
       "arm: {model: assets/arms/panda.urdf}\ncontroller: {type: joint_pid, gains: {Ktheta: "
       "[1, 2, 3, 4, 5, 6]}}",
       "controller.gains.Ktheta", 2, "a list of 7 of them (one per joint)");
-  // Without q0 a seven-joint arm starts at zero (the DD Arm II's start pose is for six joints).
+  // Without q0 a seven-joint arm gets a pose of its own joint count, solved for its tool
+  // (tests/app/test_arms.cpp's StartPose checks where it puts the tool), and a note saying so.
   const auto z = parse("arm: {model: assets/arms/panda.urdf}\n", err);
   ASSERT_TRUE(z) << err.str();
-  EXPECT_EQ(z->arm.q0, forcelab::control::VecJ::Zero(7));
+  EXPECT_EQ(z->arm.q0.size(), 7);
+  EXPECT_NE(z->arm.q0, forcelab::control::VecJ::Zero(7));
+  EXPECT_NE(z->arm.q0_notice.find("no arm.q0: the start pose"), std::string::npos);
 }
 
 // arm.tip_radius sizes the contact tip the loader adds (a URDF without one); (0, 0.1] m.
