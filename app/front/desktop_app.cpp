@@ -291,8 +291,12 @@ bool DesktopApp::load(Scenario sc, bool play_script, Session& out, std::string& 
   so.mode = RunMode::kSession;
   so.record_inputs = kRecordInputs;
   so.locks_memory = true;  // the real-time thread locks memory
-  std::unique_ptr<Simulation> sim = Simulation::create(sc, err, so);
-  if (!sim) return false;
+  auto made = Simulation::create(sc, so);
+  if (!made) {
+    err = made.error();
+    return false;
+  }
+  std::unique_ptr<Simulation> sim = std::move(*made);
   printNotices(*sim);
   sim->setLiveInput(&input_);
   if (play_script) sim->playScript();

@@ -132,11 +132,12 @@ int runHeadless(const Scenario& sc, const Options& o) {
   }
   Simulation::Options so;
   so.locks_memory = o.realtime;
-  std::unique_ptr<Simulation> sim = Simulation::create(sc, err, so);
-  if (!sim) {
-    sayError(err);
+  auto made = Simulation::create(sc, so);
+  if (!made) {
+    sayError(made.error());
     return 2;
   }
+  std::unique_ptr<Simulation> sim = std::move(*made);
   if (stop_signals::requested()) return interruptedAtStart();
   printNotices(*sim);
   const auto w0 = Clock::now();

@@ -275,15 +275,15 @@ Result runOne(const std::string& path, const TestOptions& o, PowerUpCache& power
     r.failures.push_back(se.str());
     return finish();
   }
-  std::string err;
   Simulation::Options so;
   so.power_ups = &power_ups;
-  std::unique_ptr<Simulation> sim = Simulation::create(*sc, err, so);
-  if (!sim) {
+  auto made = Simulation::create(*sc, so);
+  if (!made) {
     r.ran = true;
-    r.failures.push_back(oneLine(err));
+    r.failures.push_back(oneLine(made.error()));
     return finish();
   }
+  std::unique_ptr<Simulation> sim = std::move(*made);
   if (stop_signals::requested() || (o.cancel != nullptr && o.cancel->load())) return finish();
   const auto w0 = Clock::now();
   app::runFast(*sim, o.cancel);
@@ -306,6 +306,7 @@ Result runOne(const std::string& path, const TestOptions& o, PowerUpCache& power
   r.summary_line = runSummaryLine(*sim, dir, analysis::expectSummary(v.results));
   if (keep) {
     const ExpectReport report{&v.results, v.wall_s};
+    std::string err;
     if (!writeRunOutputs(*sim, dir, err, false, nullptr, report))
       r.failures.push_back("cannot keep its outputs: " + oneLine(err));
     else

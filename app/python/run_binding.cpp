@@ -38,9 +38,9 @@ std::shared_ptr<const RunData> runScenario(const ScenarioHandle& h) {
   std::atomic<bool> cancel{false};
   runInterruptible(
       [&] {
-        std::string err;
-        std::unique_ptr<app::Simulation> sim = app::Simulation::create(*h.scenario, err);
-        if (!sim) throw InputError::fromLine(err, h.scenario->file);
+        auto made = app::Simulation::create(*h.scenario);
+        if (!made) throw InputError::fromLine(made.error(), h.scenario->file);
+        std::unique_ptr<app::Simulation> sim = std::move(*made);
         const auto w0 = std::chrono::steady_clock::now();
         if (!app::runFast(*sim, &cancel)) return;  // stopped: nothing is kept
         sim->stats().wall_s =

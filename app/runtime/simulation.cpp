@@ -159,20 +159,33 @@ double Simulation::logBytes(const Scenario& sc, RunMode mode) {
   return std::floor(sc.log.memory_mb * 1048576.0 / row) * row;
 }
 
-std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& err,
-                                               const Options& opt) {
+Error Simulation::invalid(const std::string& key, int line, const std::string& msg) const {
+  return Error{ScenarioError{sc_.file, key, line, msg}.str()};
+}
+
+Result<std::unique_ptr<Simulation>> Simulation::create(const Scenario& sc, const Options& opt) {
   std::unique_ptr<Simulation> sim(new Simulation());
   sim->sc_ = sc;
   sim->mode_ = opt.mode;
-  auto invalid = [&](const std::string& key, int line, const std::string& msg) {
-    ScenarioError e{sc.file, key, line, msg};
-    err = e.str();
-    return nullptr;
-  };
+  physics::WorldConfig wc;
+  if (Result<void> r = sim->buildArm(); !r) return r.failure();
+  if (Result<void> r = sim->buildPlant(wc); !r) return r.failure();
+  if (Result<void> r = sim->configureController(wc); !r) return r.failure();
+  if (Result<void> r = sim->prepareStrategy(); !r) return r.failure();
+  if (Result<void> r = sim->prepareEvents(); !r) return r.failure();
+  sim->prepareClock();
+  if (Result<void> r = sim->prepareLog(opt); !r) return r.failure();
+  sim->powerUp(opt.power_ups);
+  sim->restartRecord();
+  return sim;
+}
+
+Result<void> Simulation::buildArm() {
+  const Scenario& sc = sc_;
   if (!sc.arm.desc) return invalid("arm.model", 0, "the arm description was not loaded");
-  sim->arm_ = sc.arm.desc;
-  sim->model_ = control::buildModel(*sim->arm_);
-  const int nj = sim->model_.nj;
+  arm_ = sc.arm.desc;
+  model_ = control::buildModel(*arm_);
+  const int nj = model_.nj;
   if (sc.arm.q0.size() != nj) {
     return invalid("arm.q0", 0,
                    "found " + std::to_string(sc.arm.q0.size()) + " numbers; allowed " +
@@ -180,16 +193,19 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   }
   {
     // Each joint's effective inertia at the start pose: the scale of the joint-space defaults.
-    control::ArmData d = control::makeData(sim->model_);
-    control::massMatrix(sim->model_, d, sc.arm.q0);
-    sim->joint_inertia_ = control::effectiveJointInertia(d);
+    control::ArmData d = control::makeData(model_);
+    control::massMatrix(model_, d, sc.arm.q0);
+    joint_inertia_ = control::effectiveJointInertia(d);
   }
-  sim->notices_ = sim->arm_->notices;
-  if (!sc.arm.q0_notice.empty()) sim->notices_.push_back(sc.arm.q0_notice);
+  notices_ = arm_->notices;
+  if (!sc.arm.q0_notice.empty()) notices_.push_back(sc.arm.q0_notice);
+  return {};
+}
 
-  // The plant.
-  physics::WorldConfig wc;
-  wc.arm = *sim->arm_;
+Result<void> Simulation::buildPlant(physics::WorldConfig& wc) {
+  const Scenario& sc = sc_;
+  const int nj = model_.nj;
+  wc.arm = *arm_;
   wc.q0 = sc.arm.q0;
   wc.surface = sc.surface;
   wc.actuator = sc.actuator;
@@ -197,7 +213,7 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   for (int j = 0; j < nj; ++j) {
     const double given = j < sc.actuator.torque_limit.size() ? sc.actuator.torque_limit[j] : -1;
     wc.actuator.torque_limit[j] =
-        given > 0 ? given : sim->arm_->joints[static_cast<std::size_t>(j)].effort;
+        given > 0 ? given : arm_->joints[static_cast<std::size_t>(j)].effort;
   }
   wc.sensor.rate = sc.rates.sensor;
   wc.sensor.force_noise = sc.sensor.noise;
@@ -206,13 +222,18 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   wc.physics_rate = sc.rates.physics;
   wc.seed = sc.seed;
   try {
-    sim->world_ = std::make_unique<physics::World>(wc);
+    world_ = std::make_unique<physics::World>(wc);
   } catch (const std::exception& e) {
+    // physics::World throws on an arm it cannot build; the room boundary turns it into a Result.
     return invalid("arm.model", 0, std::string("the simulator cannot build this arm: ") + e.what());
   }
-  sim->world_to_task_ = physics::taskFrame(wc.surface);
+  world_to_task_ = physics::taskFrame(wc.surface);
+  return {};
+}
 
-  // The controller side: the scenario holds the stack's own settings.
+Result<void> Simulation::configureController(const physics::WorldConfig& wc) {
+  // The scenario holds the stack's own settings.
+  const Scenario& sc = sc_;
   control::StackConfig cfg;
   cfg.control_rate = sc.rates.control;
   cfg.interpolator_rate = sc.rates.interpolator;
@@ -224,15 +245,19 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
   cfg.safety = sc.safety.limits;  // joint_speed empty: the URDF's velocity limits
   cfg.safety.torque_limit = wc.actuator.torque_limit;
   cfg.safety.sensor_rate = sc.rates.sensor;
-  cfg.world_to_task = sim->world_to_task_;
-  cfg.axes = reachableAxes(sim->model_, sc.arm.q0, sim->world_to_task_.linear().transpose(),
-                           sc.hybrid.force_axes);
-  if (cfg.axes != control::kAllAxes) sim->notices_.push_back(axesNotice(nj, cfg.axes));
-  if (std::string e = sim->stack_.configure(&sim->model_, cfg); !e.empty()) {
+  cfg.world_to_task = world_to_task_;
+  cfg.axes =
+      reachableAxes(model_, sc.arm.q0, world_to_task_.linear().transpose(), sc.hybrid.force_axes);
+  if (cfg.axes != control::kAllAxes) notices_.push_back(axesNotice(model_.nj, cfg.axes));
+  if (std::string e = stack_.configure(&model_, cfg); !e.empty()) {
     return invalid("", 0, "the controller cannot be configured: " + e);
   }
+  return {};
+}
 
-  for (const auto& s : control::strategies()) sim->log_.controller_names.emplace_back(s.type);
+Result<void> Simulation::prepareStrategy() {
+  const Scenario& sc = sc_;
+  for (const auto& s : control::strategies()) log_.controller_names.emplace_back(s.type);
   const control::StrategyInfo* info = control::findStrategy(sc.controller.type);
   if (info == nullptr) return invalid("controller.type", sc.controller.line, "unknown strategy");
   for (const auto& [name, v] : sc.controller.gains) {
@@ -240,17 +265,21 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
       return invalid("controller.gains." + name, sc.controller.line,
                      "not a gain of " + std::string(info->type) + "; allowed: " + gainList(*info));
   }
-  const control::ParamValues p = sim->paramsFor(*info, sc.controller.gains);
+  const control::ParamValues p = paramsFor(*info, sc.controller.gains);
   std::string why;
-  std::unique_ptr<control::Strategy> first = sim->makeStrategy(*info, p, why);
+  std::unique_ptr<control::Strategy> first = makeStrategy(*info, p, why);
   if (!first) return invalid("controller.gains", sc.controller.line, why);
-  sim->type_ = control::strategyIndex(info->type);
-  sim->used_[static_cast<std::size_t>(sim->type_)] = true;
-  sim->stack_.swapStrategy(std::move(first), info, p);
+  type_ = control::strategyIndex(info->type);
+  used_[static_cast<std::size_t>(type_)] = true;
+  stack_.swapStrategy(std::move(first), info, p);
+  return {};
+}
 
-  // Events: every strategy they switch to is built and configured now, outside the cycle.
-  const control::StrategyInfo* cur = info;
-  control::ParamValues cur_p = p;
+Result<void> Simulation::prepareEvents() {
+  // Every strategy the events switch to is built and configured now, outside the cycle.
+  const Scenario& sc = sc_;
+  const control::StrategyInfo* cur = control::findStrategy(sc.controller.type);
+  control::ParamValues cur_p = paramsFor(*cur, sc.controller.gains);  // prepareStrategy's
   for (size_t k = 0; k < sc.events.size(); ++k) {
     const Event& ev = sc.events[k];
     PreparedEvent pe;
@@ -259,8 +288,9 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
     if (ev.controller) {
       const control::StrategyInfo* ni = control::findStrategy(ev.controller->type);
       if (ni == nullptr) return invalid(key + ".controller.type", ev.line, "unknown strategy");
-      const control::ParamValues np = sim->paramsFor(*ni, ev.controller->gains);
-      std::unique_ptr<control::Strategy> made = sim->makeStrategy(*ni, np, why);
+      const control::ParamValues np = paramsFor(*ni, ev.controller->gains);
+      std::string why;
+      std::unique_ptr<control::Strategy> made = makeStrategy(*ni, np, why);
       if (!made) return invalid(key + ".controller.gains", ev.line, why);
       act::Switch sw;
       sw.strategy = made.release();
@@ -285,79 +315,83 @@ std::unique_ptr<Simulation> Simulation::create(const Scenario& sc, std::string& 
       g.params = cur_p;
       pe.actions.emplace_back(g);
     }
-    if (ev.bidirectional) pe.actions.emplace_back(act::Bidirectional{*ev.bidirectional});
-    if (ev.thresholds)
-      pe.actions.emplace_back(act::Thresholds{(*ev.thresholds)[0], (*ev.thresholds)[1]});
-    if (ev.zero_sensor) pe.actions.emplace_back(act::ZeroSensor{});
-    if (ev.safety_stop) pe.actions.emplace_back(act::SafetyStop{*ev.safety_stop});
-    if (ev.clear_stop) pe.actions.emplace_back(act::ClearStop{});
-    if (ev.sensor_fault)
-      pe.actions.emplace_back(
-          act::PlantFault{act::PlantFault::Part::kForceSensor, *ev.sensor_fault});
-    if (ev.resolver_fault)
-      pe.actions.emplace_back(
-          act::PlantFault{act::PlantFault::Part::kResolvers, *ev.resolver_fault});
-    sim->events_.push_back(std::move(pe));
+    appendPlainActions(ev, pe.actions);
+    events_.push_back(std::move(pe));
   }
-  sim->retired_.reserve(sim->events_.size() + 256);
+  retired_.reserve(events_.size() + 256);
+  return {};
+}
 
-  sim->dt_ = 1.0 / sc.rates.control;
-  sim->total_cycles_ = static_cast<long>(std::floor(sc.duration * sc.rates.control + 1e-9)) + 1;
+void Simulation::appendPlainActions(const Event& ev, std::vector<act::Action>& out) {
+  if (ev.bidirectional) out.emplace_back(act::Bidirectional{*ev.bidirectional});
+  if (ev.thresholds) out.emplace_back(act::Thresholds{(*ev.thresholds)[0], (*ev.thresholds)[1]});
+  if (ev.zero_sensor) out.emplace_back(act::ZeroSensor{});
+  if (ev.safety_stop) out.emplace_back(act::SafetyStop{*ev.safety_stop});
+  if (ev.clear_stop) out.emplace_back(act::ClearStop{});
+  if (ev.sensor_fault)
+    out.emplace_back(act::PlantFault{act::PlantFault::Part::kForceSensor, *ev.sensor_fault});
+  if (ev.resolver_fault)
+    out.emplace_back(act::PlantFault{act::PlantFault::Part::kResolvers, *ev.resolver_fault});
+}
+
+void Simulation::prepareClock() {
+  const Scenario& sc = sc_;
+  dt_ = 1.0 / sc.rates.control;
+  total_cycles_ = static_cast<long>(std::floor(sc.duration * sc.rates.control + 1e-9)) + 1;
   // The simulator steps one cycle runs: the rates' ratio, rounded up, and never more than the
   // parser's bound (a cycle's wall time stays bounded whatever the caller built).
-  sim->max_steps_ = static_cast<int>(std::min<double>(
+  max_steps_ = static_cast<int>(std::min<double>(
       kMaxPhysicsStepsPerCycle + 1, std::ceil(sc.rates.physics / sc.rates.control - 1e-9) + 1));
-  sim->input_ =
-      std::make_unique<SessionInput>(sc.input, sc.duration, opt.mode == RunMode::kScenario);
-  sim->reader_.emplace(*sim->input_, sc.rates.joystick);
+  input_ = std::make_unique<SessionInput>(sc.input, sc.duration, mode_ == RunMode::kScenario);
+  reader_.emplace(*input_, sc.rates.joystick);
+}
 
+Result<void> Simulation::logFits(const Options& opt) const {
   // The log is allocated (and touched) before the first cycle: it must fit in the memory the
   // machine has, which is said now rather than found out while it fills or at the write.
-  {
-    const double bytes = logBytes(sc, opt.mode);
-    const MemoryBudget mem = availableMemory();
-    const double allowed = kMaxLogMemoryFraction * static_cast<double>(mem.bytes);
-    if (bytes > allowed) {
-      const double rows = bytes / static_cast<double>(RunLog::kRowBytes);
-      char buf[400];
-      const std::string lock =
-          opt.locks_memory ? "; the real-time thread locks it all in RAM (mlockall)" : "";
-      if (opt.mode == RunMode::kScenario) {
-        std::snprintf(buf, sizeof buf,
-                      "found %g s at %g Hz control: a log of %.0f rows x %zu B = %.0f bytes "
-                      "(%s)%s; allowed at most %.0f bytes (%s), half of the %s available (%s)",
-                      sc.duration, sc.rates.control, rows, RunLog::kRowBytes, bytes,
-                      humanBytes(bytes).c_str(), lock.c_str(), allowed, humanBytes(allowed).c_str(),
-                      humanBytes(double(mem.bytes)).c_str(), mem.source.c_str());
-        return invalid("duration", 0, buf);
-      }
-      std::snprintf(buf, sizeof buf,
-                    "found %g MiB for the session's log ring (%.0f bytes)%s; allowed at most "
-                    "%.0f bytes (%s), half of the %s available (%s)",
-                    sc.log.memory_mb, bytes, lock.c_str(), allowed, humanBytes(allowed).c_str(),
-                    humanBytes(double(mem.bytes)).c_str(), mem.source.c_str());
-      return invalid("log.memory_mb", 0, buf);
-    }
+  const Scenario& sc = sc_;
+  const double bytes = logBytes(sc, opt.mode);
+  const MemoryBudget mem = availableMemory();
+  const double allowed = kMaxLogMemoryFraction * static_cast<double>(mem.bytes);
+  if (bytes <= allowed) return {};
+  const double rows = bytes / static_cast<double>(RunLog::kRowBytes);
+  char buf[400];
+  const std::string lock =
+      opt.locks_memory ? "; the real-time thread locks it all in RAM (mlockall)" : "";
+  if (opt.mode == RunMode::kScenario) {
+    std::snprintf(buf, sizeof buf,
+                  "found %g s at %g Hz control: a log of %.0f rows x %zu B = %.0f bytes "
+                  "(%s)%s; allowed at most %.0f bytes (%s), half of the %s available (%s)",
+                  sc.duration, sc.rates.control, rows, RunLog::kRowBytes, bytes,
+                  humanBytes(bytes).c_str(), lock.c_str(), allowed, humanBytes(allowed).c_str(),
+                  humanBytes(double(mem.bytes)).c_str(), mem.source.c_str());
+    return invalid("duration", 0, buf);
   }
+  std::snprintf(buf, sizeof buf,
+                "found %g MiB for the session's log ring (%.0f bytes)%s; allowed at most "
+                "%.0f bytes (%s), half of the %s available (%s)",
+                sc.log.memory_mb, bytes, lock.c_str(), allowed, humanBytes(allowed).c_str(),
+                humanBytes(double(mem.bytes)).c_str(), mem.source.c_str());
+  return invalid("log.memory_mb", 0, buf);
+}
+
+Result<void> Simulation::prepareLog(const Options& opt) {
+  if (Result<void> r = logFits(opt); !r) return r;
+  const Scenario& sc = sc_;
   try {
-    sim->log_.reserve(
+    log_.reserve(
         static_cast<size_t>(logBytes(sc, opt.mode) / static_cast<double>(RunLog::kRowBytes)));
   } catch (const std::bad_alloc&) {
     return invalid(opt.mode == RunMode::kScenario ? "duration" : "log.memory_mb", 0,
                    "found a log of " + humanBytes(logBytes(sc, opt.mode)) +
                        " that cannot be allocated; allowed a log that fits in memory");
   }
-  if (opt.mode == RunMode::kSession) {
-    if (opt.record_inputs > 0) {
-      sim->record_.emplace();
-      sim->record_->inputs.reserve(opt.record_inputs);
-      sim->record_->actions.reserve(std::max<std::size_t>(opt.record_inputs / 4, 4096));
-    }
+  if (opt.mode == RunMode::kSession && opt.record_inputs > 0) {
+    record_.emplace();
+    record_->inputs.reserve(opt.record_inputs);
+    record_->actions.reserve(std::max<std::size_t>(opt.record_inputs / 4, 4096));
   }
-
-  sim->powerUp(opt.power_ups);
-  sim->restartRecord();
-  return sim;
+  return {};
 }
 
 std::shared_ptr<const PowerUpCache::Entry> PowerUpCache::find(const std::string& key) const {

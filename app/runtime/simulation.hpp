@@ -20,6 +20,7 @@
 #include "app/input/reader.hpp"
 #include "app/runtime/rt.hpp"
 #include "app/runtime/run_log.hpp"
+#include "control/model/result.hpp"
 #include "control/stack/commands.hpp"
 #include "control/stack/control_stack.hpp"
 #include "physics/world.hpp"
@@ -132,16 +133,15 @@ class Simulation {
   /// Builds everything the run needs (the world, the controller, every strategy the scenario's
   /// events switch to), after checking that the log fits in memory (at most
   /// kMaxLogMemoryFraction of availableMemory()), then powers the arm up on its brakes. On invalid
-  /// input returns nullptr and sets err (exit 2). A stop signal during the power-up cuts it short:
-  /// the caller checks stop_signals::requested() before running.
-  static std::unique_ptr<Simulation> create(const Scenario& sc, std::string& err,
-                                            const Options& opt);
+  /// input the Result carries the one-line message (exit 2). A stop signal during the power-up
+  /// cuts it short: the caller checks stop_signals::requested() before running.
+  static Result<std::unique_ptr<Simulation>> create(const Scenario& sc, const Options& opt);
+  static Result<std::unique_ptr<Simulation>> create(const Scenario& sc) {
+    return create(sc, Options{});
+  }
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
-  static std::unique_ptr<Simulation> create(const Scenario& sc, std::string& err) {
-    return create(sc, err, Options{});
-  }
 
   /// One control cycle: reader tick, events, sensor hand-over, controller, actuators, physics
   /// steps up to the next cycle, log. Real-time safe after create().
@@ -246,6 +246,17 @@ class Simulation {
                                        // applied (the destructor frees any never applied)
   };
   class SessionInput;
+  // create()'s phases, in order; each fails with the scenario's one-line message.
+  Result<void> buildArm();                                           // model, q0, notices
+  Result<void> buildPlant(physics::WorldConfig& wc);                 // the simulated world
+  Result<void> configureController(const physics::WorldConfig& wc);  // the control stack
+  Result<void> prepareStrategy();                                    // the first strategy
+  Result<void> prepareEvents();                                      // the events' actions
+  static void appendPlainActions(const Event& ev, std::vector<act::Action>& out);
+  void prepareClock();                             // cycles, steps, reader
+  Result<void> logFits(const Options& opt) const;  // against the memory
+  Result<void> prepareLog(const Options& opt);     // log and session record
+  Error invalid(const std::string& key, int line, const std::string& msg) const;
   void powerUp(PowerUpCache* cache);
   /// The controller's side of a power-up: the sensor port gets each new set in order, the bias
   /// is averaged over the sets of the last kPowerUpBiasS that the port took, and the stack starts.

@@ -44,11 +44,11 @@ PointResult Runner::run(std::size_t index, const std::string& logs_dir,
   const std::optional<Scenario> sc =
       parseScenarioText(base_text_, spec_.scenario_path, asset_dir_, se, po);
   if (!sc) return invalid(se.str());
-  std::string err;
   Simulation::Options so;
   so.power_ups = &power_ups_;
-  std::unique_ptr<Simulation> sim = Simulation::create(*sc, err, so);
-  if (!sim) return invalid(oneLine(err));
+  auto made = Simulation::create(*sc, so);
+  if (!made) return invalid(oneLine(made.error()));
+  std::unique_ptr<Simulation> sim = std::move(*made);
   // A sweep point runs to its end unless the user interrupts.
   if (!runFast(*sim, cancel)) return out;
   const analysis::RunSignals s =
@@ -63,6 +63,7 @@ PointResult Runner::run(std::size_t index, const std::string& logs_dir,
   out.row = resultsRow(spec_, index, metric_axes_, &m, out.cls, "",
                        spec_.by_expectations ? &judged : nullptr);
   if (!logs_dir.empty()) {
+    std::string err;
     const std::string path =
         (std::filesystem::path(logs_dir) / (std::to_string(index) + ".csv")).string();
     if (!writeLogCsv(sim->log(), sim->joints(), path, err)) {

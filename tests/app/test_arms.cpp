@@ -84,7 +84,9 @@ ElbowRun pressAndWatchTheElbow(const std::string& gains) {
   ElbowRun out;
   if (!sc) return out;
   std::string e;
-  auto sim = app::Simulation::create(*sc, e);
+  auto sim_made = app::Simulation::create(*sc);
+  e = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   EXPECT_TRUE(sim) << e;
   if (!sim) return out;
   Swivel sw;

@@ -287,7 +287,9 @@ TEST(Metrics, RingAndCsvOfARealRunGiveTheSameNumbers) {
                                {{app::makeOverride("duration", "2")}, false});
   ASSERT_TRUE(sc) << e.str();
   std::string err;
-  auto sim = app::Simulation::create(*sc, err);
+  auto sim_made = app::Simulation::create(*sc);
+  err = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   ASSERT_TRUE(sim) << err;
   while (!sim->finished()) sim->cycle();
   const an::RunMetrics ring = an::computeMetrics(an::signalsOf(sim->log()));

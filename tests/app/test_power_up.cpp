@@ -40,7 +40,9 @@ std::string runLog(const app::Scenario& sc, app::PowerUpCache* cache) {
   app::Simulation::Options so;
   so.power_ups = cache;
   std::string err;
-  auto sim = app::Simulation::create(sc, err, so);
+  auto sim_made = app::Simulation::create(sc, so);
+  err = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   EXPECT_NE(sim, nullptr) << err;
   if (!sim) return {};
   while (!sim->finished()) sim->cycle();

@@ -57,7 +57,9 @@ Rung runAt(const std::string& scenario, double rate) {
   r.rate = rate;
   if (!sc) return r;
   std::string e;
-  auto sim = app::Simulation::create(*sc, e);
+  auto sim_made = app::Simulation::create(*sc);
+  e = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   EXPECT_NE(sim, nullptr) << e;
   if (!sim) return r;
   while (!sim->finished()) sim->cycle();

@@ -91,7 +91,9 @@ TEST(RtNoAlloc, LiveSessionInputPathNeverAllocates) {
   Simulation::Options so;
   so.mode = RunMode::kSession;
   so.record_inputs = 4096;
-  auto sim = Simulation::create(*sc, err, so);
+  auto sim_made = Simulation::create(*sc, so);
+  err = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   ASSERT_TRUE(sim) << err;
   LiveInput live;
   sim->setLiveInput(&live);
@@ -133,7 +135,9 @@ TEST(RtNoAlloc, SevenJointControlCycleNeverAllocatesForAnyStrategy) {
                                 FORCELAB_ASSET_DIR, se);
     ASSERT_TRUE(sc) << se.str();
     std::string err;
-    auto sim = Simulation::create(*sc, err);
+    auto sim_made = Simulation::create(*sc);
+    err = sim_made ? std::string() : sim_made.error();
+    std::unique_ptr<Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
     ASSERT_TRUE(sim) << err;
     long allocs = 0;
     while (!sim->finished()) {

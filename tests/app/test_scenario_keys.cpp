@@ -235,10 +235,14 @@ TEST(ScenarioKeys, AnIndexIntoAPerJointKeyFillsItFromItsDefault) {
 TEST(ScenarioKeys, AKeyIsItsRowTheHoldOmegaReachesTheHold) {
   const std::string path = ft::assetDir() + "/scenarios/keys.yaml";
   std::string e;
-  auto usual = app::Simulation::create(parsed("", path), e);
+  auto usual_made = app::Simulation::create(parsed("", path));
+  e = usual_made ? std::string() : usual_made.error();
+  std::unique_ptr<app::Simulation> usual = usual_made ? std::move(*usual_made) : nullptr;
   ASSERT_TRUE(usual) << e;
-  auto stiff = app::Simulation::create(
-      parsed("", path, {"safety.hold_omega=40", "safety.unload_force=3.5"}), e);
+  auto stiff_made = app::Simulation::create(
+      parsed("", path, {"safety.hold_omega=40", "safety.unload_force=3.5"}));
+  e = stiff_made ? std::string() : stiff_made.error();
+  std::unique_ptr<app::Simulation> stiff = stiff_made ? std::move(*stiff_made) : nullptr;
   ASSERT_TRUE(stiff) << e;
   const auto& a = usual->stack().hold();
   const auto& b = stiff->stack().hold();

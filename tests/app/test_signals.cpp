@@ -140,7 +140,9 @@ TEST(ProgramSignals, PlantStepsStopOnASignal) {
   ASSERT_TRUE(sc) << err.str();
   ss::install();
   ss::clear();
-  auto sim = app::Simulation::create(*sc, err.message);
+  auto sim_made = app::Simulation::create(*sc);
+  err.message = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   ASSERT_TRUE(sim) << err.message;
   const double t0 = sim->world().time();
   sim->cycle();

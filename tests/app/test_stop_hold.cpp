@@ -105,7 +105,9 @@ SimRun simulate(Arm arm, Family fam, const std::string& body,
   EXPECT_TRUE(sc) << err.str() << "\n" << yaml;
   if (!sc) return r;
   std::string e;
-  auto sim = app::Simulation::create(*sc, e);
+  auto sim_made = app::Simulation::create(*sc);
+  e = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   EXPECT_TRUE(sim) << e;
   if (!sim) return r;
   if (before) before(*sim);

@@ -26,7 +26,9 @@ std::unique_ptr<app::Simulation> ranScenario(const std::string& file) {
   auto sc = app::parseScenario(kAssets + "/scenarios/" + file, kAssets, e);
   if (!sc) return nullptr;
   std::string err;
-  auto sim = app::Simulation::create(*sc, err);
+  auto sim_made = app::Simulation::create(*sc);
+  err = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   if (!sim) return nullptr;
   while (!sim->finished()) sim->cycle();
   return sim;

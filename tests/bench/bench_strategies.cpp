@@ -41,7 +41,9 @@ std::unique_ptr<app::Simulation> makeSim(const std::string& yaml) {
     std::abort();
   }
   std::string e;
-  auto sim = app::Simulation::create(*sc, e);
+  auto sim_made = app::Simulation::create(*sc);
+  e = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   if (!sim) {
     std::fprintf(stderr, "bench scenario: %s\n", e.c_str());
     std::abort();

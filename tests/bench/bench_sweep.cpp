@@ -72,7 +72,11 @@ void pointSetup(benchmark::State& state, app::PowerUpCache* cache) {
     app::ScenarioError se;
     auto sc = app::parseScenarioText(text, spec.scenario_path, kAssets, se, po);
     std::string err;
-    auto sim = sc ? app::Simulation::create(*sc, err, so) : nullptr;
+    auto sim_made =
+        sc ? app::Simulation::create(*sc, so)
+           : forcelab::Result<std::unique_ptr<app::Simulation>>(forcelab::Error{se.str()});
+    err = sim_made ? std::string() : sim_made.error();
+    std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
     if (!sim) state.SkipWithError("create");
     benchmark::DoNotOptimize(sim.get());
   }
@@ -114,7 +118,9 @@ void BM_sweep_point_cycles(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     std::string err;
-    auto sim = app::Simulation::create(*sc, err);
+    auto sim_made = app::Simulation::create(*sc);
+    err = sim_made ? std::string() : sim_made.error();
+    std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
     state.ResumeTiming();
     while (!sim->finished()) sim->cycle();
     benchmark::DoNotOptimize(sim->time());
@@ -130,7 +136,9 @@ void BM_sweep_point_metrics(benchmark::State& state) {
   app::ScenarioError se;
   auto sc = app::parseScenario(kPress, kAssets, se);
   std::string err;
-  auto sim = app::Simulation::create(*sc, err);
+  auto sim_made = app::Simulation::create(*sc);
+  err = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   while (!sim->finished()) sim->cycle();
   for (auto _ : state) {
     const auto m = app::analysis::computeMetrics(app::analysis::signalsOf(sim->log()));

@@ -32,7 +32,9 @@ void BM_ui_frame_1280x800_with_1kHz_loop(benchmark::State& state) {
   app::Simulation::Options so;
   so.mode = app::RunMode::kSession;
   std::string err;
-  auto sim = app::Simulation::create(*sc, err, so);
+  auto sim_made = app::Simulation::create(*sc, so);
+  err = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   if (!sim) {
     state.SkipWithError(err.c_str());
     return;

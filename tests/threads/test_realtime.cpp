@@ -27,7 +27,9 @@ std::unique_ptr<app::Simulation> makeSim(const std::string& body) {
   EXPECT_TRUE(sc) << err.str();
   if (!sc) return nullptr;
   std::string e;
-  auto sim = app::Simulation::create(*sc, e);
+  auto sim_made = app::Simulation::create(*sc);
+  e = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   EXPECT_TRUE(sim) << e;
   return sim;
 }

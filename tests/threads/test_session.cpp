@@ -36,7 +36,9 @@ std::unique_ptr<app::Simulation> session(const std::string& body, double memory_
   so.mode = app::RunMode::kSession;
   so.record_inputs = 1 << 14;
   std::string e;
-  auto sim = app::Simulation::create(*sc, e, so);
+  auto sim_made = app::Simulation::create(*sc, so);
+  e = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   EXPECT_TRUE(sim) << e;
   return sim;
 }
@@ -294,7 +296,9 @@ TEST(LongSession, AFullRecordOf256KiSamplesIsWrittenReadAndReplayedByteForByte) 
   so.mode = app::RunMode::kSession;
   so.record_inputs = kSamples;
   std::string e;
-  auto sim = app::Simulation::create(*sc, e, so);
+  auto sim_made = app::Simulation::create(*sc, so);
+  e = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   ASSERT_TRUE(sim) << e;
   ASSERT_GE(sim->log().capacity(), kSamples);  // the ring keeps the whole session
   app::LiveInput live;
@@ -320,7 +324,9 @@ TEST(LongSession, AFullRecordOf256KiSamplesIsWrittenReadAndReplayedByteForByte) 
   EXPECT_EQ(replay->input.size(), kSamples);
   RecordProperty("session_bytes",
                  std::to_string(std::filesystem::file_size(d.file("session.yaml"))));
-  auto run = app::Simulation::create(*replay, e);
+  auto run_made = app::Simulation::create(*replay);
+  e = run_made ? std::string() : run_made.error();
+  std::unique_ptr<app::Simulation> run = run_made ? std::move(*run_made) : nullptr;
   ASSERT_TRUE(run) << e;
   while (!run->finished()) run->cycle();
   ASSERT_TRUE(app::writeLogCsv(sim->log(), sim->joints(), d.file("session.csv"), werr)) << werr;

@@ -27,7 +27,9 @@ TEST(Realtime, SessionSummaryGivesTheSessionsOwnFigures) {
   app::Simulation::Options so;
   so.mode = app::RunMode::kSession;
   std::string e;
-  auto sim = app::Simulation::create(*sc, e, so);
+  auto sim_made = app::Simulation::create(*sc, so);
+  e = sim_made ? std::string() : sim_made.error();
+  std::unique_ptr<app::Simulation> sim = sim_made ? std::move(*sim_made) : nullptr;
   ASSERT_TRUE(sim) << e;
   app::LiveInput live;
   sim->setLiveInput(&live);
