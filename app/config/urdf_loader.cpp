@@ -365,154 +365,168 @@ class Loader {
 
   std::optional<control::ArmDescription> run(const urdf::ModelInterface& model,
                                              const ArmRequest& req) {
-    if (!checkTree(model)) return std::nullopt;
-    auto root = model.getRoot();
-    if (!root) {
-      fail("<robot>", "found no root link; allowed a tree of links and joints");
+    Chain c;
+    if (!checkTree(model) || !findFrames(model, req, c) || !findPath(model, c) || !placeSensor(c) ||
+        !checkJoints(c))
       return std::nullopt;
+    control::ArmDescription d;
+    d.joints.resize(static_cast<std::size_t>(c.moving));
+    d.name = model.getName();
+    d.source = src_;
+    d.base_link = c.root->name;
+    d.sensor_frame = c.sensor_frame;
+    d.tool_frame = c.tool_frame;
+    if (!readArm(c, d) || !checkInertias(d) || !readTool(c, req, d)) return std::nullopt;
+    finalNotices();
+    d.notices = notices_;
+    return d;
+  }
+
+ private:
+  /// What run() finds of the chain, phase by phase.
+  struct Chain {
+    urdf::LinkConstSharedPtr root, sensor, tool;
+    std::string sensor_frame, tool_frame;
+    std::vector<urdf::LinkConstSharedPtr> path;  // root -> tool
+    std::size_t sensor_idx = 0, tool_idx = 0;
+    int moving = 0;  // revolute/continuous joints before the sensor
+    const urdf::Link* next(std::size_t i) const {
+      return i + 1 < path.size() ? path[i + 1].get() : nullptr;
     }
+  };
+
+  /// The root, and the sensor and tool frames when named (or `ft_sensor`, `tool_tip`); an
+  /// unnamed tool frame is the end of the chain.
+  bool findFrames(const urdf::ModelInterface& model, const ArmRequest& req, Chain& c) {
+    c.root = model.getRoot();
+    if (!c.root) return fail("<robot>", "found no root link; allowed a tree of links and joints");
     // The sensor frame when it is known before the path: named, or `ft_sensor`.
-    const bool sensor_named = !req.sensor_frame.empty();
-    std::string sensor_frame = req.sensor_frame;
-    if (!sensor_named && model.getLink("ft_sensor")) sensor_frame = "ft_sensor";
-    urdf::LinkConstSharedPtr sensor;
-    if (!sensor_frame.empty()) {
-      sensor = model.getLink(sensor_frame);
-      if (!sensor) {
-        fail("sensor frame", "found no link named '" + sensor_frame +
-                                 "'; allowed the name of a link after the last revolute joint");
-        return std::nullopt;
-      }
+    c.sensor_frame = req.sensor_frame;
+    if (req.sensor_frame.empty() && model.getLink("ft_sensor")) c.sensor_frame = "ft_sensor";
+    if (!c.sensor_frame.empty()) {
+      c.sensor = model.getLink(c.sensor_frame);
+      if (!c.sensor)
+        return fail("sensor frame",
+                    "found no link named '" + c.sensor_frame +
+                        "'; allowed the name of a link after the last revolute joint");
     }
     // The tool frame: named, `tool_tip`, or the end of the chain.
-    const bool tool_named = !req.tool_frame.empty();
-    std::string tool_frame = req.tool_frame;
-    if (!tool_named && model.getLink("tool_tip")) tool_frame = "tool_tip";
-    urdf::LinkConstSharedPtr tool;
-    if (!tool_frame.empty()) {
-      tool = model.getLink(tool_frame);
-      if (!tool) {
-        fail("tool frame", "found no link named '" + tool_frame +
-                               "'; allowed the name of a link after the sensor frame");
-        return std::nullopt;
-      }
-    } else {
-      tool = chainEnd(sensor ? sensor : root);
-      if (!tool) return std::nullopt;
-      tool_frame = tool->name;
-      notices_.push_back(
-          "no tool frame named and no link 'tool_tip': the tool point is the end "
-          "of the chain, link '" +
-          tool_frame + "' (arm.tool_frame names another)");
+    c.tool_frame = req.tool_frame;
+    if (req.tool_frame.empty() && model.getLink("tool_tip")) c.tool_frame = "tool_tip";
+    if (!c.tool_frame.empty()) {
+      c.tool = model.getLink(c.tool_frame);
+      if (!c.tool)
+        return fail("tool frame", "found no link named '" + c.tool_frame +
+                                      "'; allowed the name of a link after the sensor frame");
+      return true;
     }
+    c.tool = chainEnd(c.sensor ? c.sensor : c.root);
+    if (!c.tool) return false;
+    c.tool_frame = c.tool->name;
+    notices_.push_back(
+        "no tool frame named and no link 'tool_tip': the tool point is the end "
+        "of the chain, link '" +
+        c.tool_frame + "' (arm.tool_frame names another)");
+    return true;
+  }
 
-    // The path root -> tool (checkTree has rejected loops and links with two parents).
-    std::vector<urdf::LinkConstSharedPtr> path;
-    {
-      std::vector<urdf::LinkConstSharedPtr> rev;
-      urdf::LinkConstSharedPtr l = tool;
-      const std::size_t cap = model.links_.size() + 1;
-      while (l && rev.size() <= cap) {
-        rev.push_back(l);
-        l = l->getParent();
-      }
-      if (rev.size() > cap || rev.back()->name != root->name) {
-        fail("link '" + tool_frame + "'",
-             "found it is not connected to the root link '" + root->name + "'; allowed a tree");
-        return std::nullopt;
-      }
-      path.assign(rev.rbegin(), rev.rend());
+  /// The path root -> tool (checkTree has rejected loops and links with two parents).
+  bool findPath(const urdf::ModelInterface& model, Chain& c) {
+    std::vector<urdf::LinkConstSharedPtr> rev;
+    urdf::LinkConstSharedPtr l = c.tool;
+    const std::size_t cap = model.links_.size() + 1;
+    while (l && rev.size() <= cap) {
+      rev.push_back(l);
+      l = l->getParent();
     }
-    const std::size_t tool_idx = path.size() - 1;
-    std::size_t sensor_idx = 0;
-    if (!sensor) {
-      // No sensor frame named and none called ft_sensor: the last link, the child of the last
-      // moving joint on the path.
+    if (rev.size() > cap || rev.back()->name != c.root->name)
+      return fail("link '" + c.tool_frame + "'", "found it is not connected to the root link '" +
+                                                     c.root->name + "'; allowed a tree");
+    c.path.assign(rev.rbegin(), rev.rend());
+    c.tool_idx = c.path.size() - 1;
+    return true;
+  }
+
+  /// The sensor's place on the path; with no sensor frame named and none called ft_sensor, the
+  /// last link, the child of the last moving joint on the path.
+  bool placeSensor(Chain& c) {
+    const auto& path = c.path;
+    if (!c.sensor) {
       bool any = false;
       for (std::size_t i = 1; i < path.size(); ++i)
         if (path[i]->parent_joint && isMoving(path[i]->parent_joint->type)) {
-          sensor_idx = i;
+          c.sensor_idx = i;
           any = true;
         }
-      if (!any) {
-        fail("chain '" + root->name + "' -> '" + tool_frame + "'",
-             "found 0 revolute/continuous joints; allowed 1 to " +
-                 std::to_string(control::kMaxJoints));
-        return std::nullopt;
-      }
-      sensor = path[sensor_idx];
-      sensor_frame = sensor->name;
+      if (!any)
+        return fail("chain '" + c.root->name + "' -> '" + c.tool_frame + "'",
+                    "found 0 revolute/continuous joints; allowed 1 to " +
+                        std::to_string(control::kMaxJoints));
+      c.sensor = path[c.sensor_idx];
+      c.sensor_frame = c.sensor->name;
       notices_.push_back(
           "no sensor frame named and no link 'ft_sensor': the force sensor is at "
           "the last link's frame, '" +
-          sensor_frame + "' (arm.sensor_frame names another)");
-    } else {
-      bool sensor_on_path = false;
-      for (std::size_t i = 0; i < path.size(); ++i)
-        if (path[i]->name == sensor_frame) {
-          sensor_idx = i;
-          sensor_on_path = true;
-        }
-      if (!sensor_on_path) {
-        // Is the tool before the sensor?
-        bool tool_before = false;
-        for (urdf::LinkConstSharedPtr l = sensor; l; l = l->getParent())
-          if (l->name == tool_frame) tool_before = true;
-        if (tool_before)
-          fail("tool frame '" + tool_frame + "'", "found it before the sensor frame '" +
-                                                      sensor_frame +
-                                                      "'; allowed a link after the sensor frame");
-        else
-          fail("sensor frame '" + sensor_frame + "'",
-               "found it is not on the chain from '" + root->name + "' to tool frame '" +
-                   tool_frame +
-                   "'; allowed a link between the last revolute joint and the tool "
-                   "frame");
-        return std::nullopt;
-      }
+          c.sensor_frame + "' (arm.sensor_frame names another)");
+      return true;
     }
-    // Joint types along the path, then the count of moving joints before the sensor, then no
-    // moving joint after it.
+    bool sensor_on_path = false;
+    for (std::size_t i = 0; i < path.size(); ++i)
+      if (path[i]->name == c.sensor_frame) {
+        c.sensor_idx = i;
+        sensor_on_path = true;
+      }
+    if (sensor_on_path) return true;
+    // Is the tool before the sensor?
+    bool tool_before = false;
+    for (urdf::LinkConstSharedPtr l = c.sensor; l; l = l->getParent())
+      if (l->name == c.tool_frame) tool_before = true;
+    if (tool_before)
+      return fail("tool frame '" + c.tool_frame + "'",
+                  "found it before the sensor frame '" + c.sensor_frame +
+                      "'; allowed a link after the sensor frame");
+    return fail("sensor frame '" + c.sensor_frame + "'",
+                "found it is not on the chain from '" + c.root->name + "' to tool frame '" +
+                    c.tool_frame +
+                    "'; allowed a link between the last revolute joint and the tool "
+                    "frame");
+  }
+
+  /// Joint types along the path, then the count of moving joints before the sensor, then no
+  /// moving joint after it.
+  bool checkJoints(Chain& c) {
+    const auto& path = c.path;
     int moving = 0;
     for (std::size_t i = 1; i < path.size(); ++i) {
       const auto& j = path[i]->parent_joint;
-      if (!j) {
-        fail("link '" + path[i]->name + "'", "found no parent joint; allowed a tree");
-        return std::nullopt;
-      }
-      if (!isMoving(j->type) && j->type != urdf::Joint::FIXED) {
-        fail("joint '" + j->name + "'", std::string("found type ") + jointTypeName(j->type) +
-                                            "; allowed revolute, continuous or fixed");
-        return std::nullopt;
-      }
-      if (isMoving(j->type) && i <= sensor_idx) ++moving;
+      if (!j) return fail("link '" + path[i]->name + "'", "found no parent joint; allowed a tree");
+      if (!isMoving(j->type) && j->type != urdf::Joint::FIXED)
+        return fail("joint '" + j->name + "'", std::string("found type ") + jointTypeName(j->type) +
+                                                   "; allowed revolute, continuous or fixed");
+      if (isMoving(j->type) && i <= c.sensor_idx) ++moving;
     }
-    if (moving < 1 || moving > control::kMaxJoints) {
-      fail("chain '" + root->name + "' -> '" + sensor_frame + "'",
-           "found " + std::to_string(moving) +
-               " revolute/continuous joints before the sensor frame; allowed 1 to " +
-               std::to_string(control::kMaxJoints));
-      return std::nullopt;
-    }
-    for (std::size_t i = sensor_idx + 1; i < path.size(); ++i) {
+    if (moving < 1 || moving > control::kMaxJoints)
+      return fail("chain '" + c.root->name + "' -> '" + c.sensor_frame + "'",
+                  "found " + std::to_string(moving) +
+                      " revolute/continuous joints before the sensor frame; allowed 1 to " +
+                      std::to_string(control::kMaxJoints));
+    for (std::size_t i = c.sensor_idx + 1; i < path.size(); ++i) {
       const auto& j = path[i]->parent_joint;
-      if (isMoving(j->type)) {
-        fail("joint '" + j->name + "'",
-             std::string("found a ") + jointTypeName(j->type) + " joint after the sensor frame '" +
-                 sensor_frame + "'; allowed fixed joints only between the sensor and the tool");
-        return std::nullopt;
-      }
+      if (isMoving(j->type))
+        return fail("joint '" + j->name + "'",
+                    std::string("found a ") + jointTypeName(j->type) +
+                        " joint after the sensor frame '" + c.sensor_frame +
+                        "'; allowed fixed joints only between the sensor and the tool");
     }
+    c.moving = moving;
+    return true;
+  }
 
-    control::ArmDescription d;
-    d.joints.resize(static_cast<std::size_t>(moving));
-    d.name = model.getName();
-    d.source = src_;
-    d.base_link = root->name;
-    d.sensor_frame = sensor_frame;
-    d.tool_frame = tool_frame;
-
-    // Base and arm links. `T` maps the current moving link's (or base's) frame <- path[i] frame.
+  /// Base and arm links up to the sensor. `T` maps the current moving link's (or base's) frame
+  /// <- path[i] frame; at the end, the last link's <- the sensor frame.
+  bool readArm(const Chain& c, control::ArmDescription& d) {
+    const auto& path = c.path;
+    const std::size_t sensor_idx = c.sensor_idx;
     int k = -1;  // current moving joint index (-1: base)
     Iso3 T = Iso3::Identity();
     Composite body;  // of the current moving link
@@ -525,22 +539,18 @@ class Loader {
       if (k >= 0) d.joints[static_cast<std::size_t>(k)].inertial = body.combined();
       body.clear();
     };
-    auto next = [&](std::size_t i) { return i + 1 < path.size() ? path[i + 1].get() : nullptr; };
-    if (!addLink(*root, T, sink())) return std::nullopt;
-    if (!addBranches(*root, next(0), T, sink())) return std::nullopt;
+    if (!addLink(*c.root, T, sink()) || !addBranches(*c.root, c.next(0), T, sink())) return false;
     for (std::size_t i = 1; i <= sensor_idx; ++i) {
       const auto& link = *path[i];
       const auto& j = *link.parent_joint;
       const std::string where = "joint '" + j.name + "'";
-      if (!finite(j.parent_to_joint_origin_transform)) {
-        fail(where + " <origin>", "found a non-finite number; allowed finite numbers");
-        return std::nullopt;
-      }
+      if (!finite(j.parent_to_joint_origin_transform))
+        return fail(where + " <origin>", "found a non-finite number; allowed finite numbers");
       const Iso3 origin = T * toIso(j.parent_to_joint_origin_transform);
       if (j.type == urdf::Joint::FIXED) {
         T = origin;
-        if (!addLink(link, T, sink())) return std::nullopt;
-        if (i < sensor_idx && !addBranches(link, next(i), T, sink())) return std::nullopt;
+        if (!addLink(link, T, sink())) return false;
+        if (i < sensor_idx && !addBranches(link, c.next(i), T, sink())) return false;
         continue;
       }
       // A moving joint: close the previous link, open this one.
@@ -550,150 +560,147 @@ class Loader {
       jd.name = j.name;
       jd.child_link = link.name;
       jd.origin = origin;
-      if (!finite(j.axis)) {
-        fail(where + " <axis>", "found a non-finite number; allowed finite numbers");
-        return std::nullopt;
-      }
-      const Vec3 axis(j.axis.x, j.axis.y, j.axis.z);
-      if (axis.norm() < 1e-9) {
-        fail(where + " <axis>", "found a zero vector; allowed a non-zero direction");
-        return std::nullopt;
-      }
-      jd.axis = axis.normalized();
-      if (!j.limits) {
-        fail(where, "found no <limit>; allowed a <limit> with effort > 0 N m");
-        return std::nullopt;
-      }
-      const auto& lim = *j.limits;
-      if (!finite(lim.lower) || !finite(lim.upper) || !finite(lim.effort) ||
-          !finite(lim.velocity)) {
-        fail(where + " <limit>", "found a non-finite number; allowed finite numbers");
-        return std::nullopt;
-      }
-      if (!(lim.effort > 0)) {
-        fail(where + " <limit>",
-             "found effort " + fmt(lim.effort) + "; allowed effort > 0 N m (peak motor torque)");
-        return std::nullopt;
-      }
-      if (lim.velocity < 0) {
-        fail(where + " <limit>", "found velocity " + fmt(lim.velocity) + "; allowed >= 0 rad/s");
-        return std::nullopt;
-      }
-      jd.effort = lim.effort;
-      jd.velocity = lim.velocity;
-      if (j.type == urdf::Joint::REVOLUTE) {
-        if (!(lim.lower < lim.upper)) {
-          fail(where + " <limit>", "found lower " + fmt(lim.lower) + " and upper " +
-                                       fmt(lim.upper) + "; allowed lower < upper (rad)");
-          return std::nullopt;
-        }
-        jd.lower = lim.lower;
-        jd.upper = lim.upper;
-      } else {
-        jd.lower = -std::numeric_limits<double>::infinity();
-        jd.upper = std::numeric_limits<double>::infinity();
-      }
-      if (j.dynamics) {
-        if (!finite(j.dynamics->damping) || !finite(j.dynamics->friction)) {
-          fail(where + " <dynamics>", "found a non-finite number; allowed finite numbers");
-          return std::nullopt;
-        }
-        if (j.dynamics->damping < 0 || j.dynamics->friction < 0) {
-          fail(where + " <dynamics>", "found damping " + fmt(j.dynamics->damping) + ", friction " +
-                                          fmt(j.dynamics->friction) + "; allowed numbers >= 0");
-          return std::nullopt;
-        }
-        jd.damping = j.dynamics->damping;
-        jd.friction = j.dynamics->friction;
-      }
-      if (!link.inertial) {
-        fail("link '" + link.name + "'", "found no <inertial> on the link moved by " + where +
-                                             "; allowed an <inertial> with mass > 0 kg");
-        return std::nullopt;
-      }
-      if (finite(link.inertial->mass) && !(link.inertial->mass > 0)) {
-        fail("link '" + link.name + "' <inertial>",
-             "found mass " + fmt(link.inertial->mass) + "; allowed mass > 0 kg");
-        return std::nullopt;
-      }
+      if (!readJoint(j, link, where, jd)) return false;
       T = Iso3::Identity();
-      if (!addLink(link, T, sink())) return std::nullopt;
-      if (i < sensor_idx && !addBranches(link, next(i), T, sink())) return std::nullopt;
+      if (!addLink(link, T, sink())) return false;
+      if (i < sensor_idx && !addBranches(link, c.next(i), T, sink())) return false;
     }
     // Branches off the sensor link belong to the arm side; its path child is the end effector's.
-    if (!addBranches(*path[sensor_idx], next(sensor_idx), T, sink())) return std::nullopt;
+    if (!addBranches(*path[sensor_idx], c.next(sensor_idx), T, sink())) return false;
     finishLink();
     d.link6_to_sensor = T;
+    return true;
+  }
+
+  /// A moving joint's axis, limits and dynamics, and the mass of the link it moves.
+  bool readJoint(const urdf::Joint& j, const urdf::Link& link, const std::string& where,
+                 control::JointDesc& jd) {
+    if (!finite(j.axis))
+      return fail(where + " <axis>", "found a non-finite number; allowed finite numbers");
+    const Vec3 axis(j.axis.x, j.axis.y, j.axis.z);
+    if (axis.norm() < 1e-9)
+      return fail(where + " <axis>", "found a zero vector; allowed a non-zero direction");
+    jd.axis = axis.normalized();
+    if (!j.limits) return fail(where, "found no <limit>; allowed a <limit> with effort > 0 N m");
+    if (!readLimits(j, where, jd)) return false;
+    if (j.dynamics) {
+      if (!finite(j.dynamics->damping) || !finite(j.dynamics->friction))
+        return fail(where + " <dynamics>", "found a non-finite number; allowed finite numbers");
+      if (j.dynamics->damping < 0 || j.dynamics->friction < 0)
+        return fail(where + " <dynamics>", "found damping " + fmt(j.dynamics->damping) +
+                                               ", friction " + fmt(j.dynamics->friction) +
+                                               "; allowed numbers >= 0");
+      jd.damping = j.dynamics->damping;
+      jd.friction = j.dynamics->friction;
+    }
+    if (!link.inertial)
+      return fail("link '" + link.name + "'", "found no <inertial> on the link moved by " + where +
+                                                  "; allowed an <inertial> with mass > 0 kg");
+    if (finite(link.inertial->mass) && !(link.inertial->mass > 0))
+      return fail("link '" + link.name + "' <inertial>",
+                  "found mass " + fmt(link.inertial->mass) + "; allowed mass > 0 kg");
+    return true;
+  }
+
+  bool readLimits(const urdf::Joint& j, const std::string& where, control::JointDesc& jd) {
+    const auto& lim = *j.limits;
+    if (!finite(lim.lower) || !finite(lim.upper) || !finite(lim.effort) || !finite(lim.velocity))
+      return fail(where + " <limit>", "found a non-finite number; allowed finite numbers");
+    if (!(lim.effort > 0))
+      return fail(where + " <limit>", "found effort " + fmt(lim.effort) +
+                                          "; allowed effort > 0 N m (peak motor torque)");
+    if (lim.velocity < 0)
+      return fail(where + " <limit>",
+                  "found velocity " + fmt(lim.velocity) + "; allowed >= 0 rad/s");
+    jd.effort = lim.effort;
+    jd.velocity = lim.velocity;
+    if (j.type != urdf::Joint::REVOLUTE) {
+      jd.lower = -std::numeric_limits<double>::infinity();
+      jd.upper = std::numeric_limits<double>::infinity();
+      return true;
+    }
+    if (!(lim.lower < lim.upper))
+      return fail(where + " <limit>", "found lower " + fmt(lim.lower) + " and upper " +
+                                          fmt(lim.upper) + "; allowed lower < upper (rad)");
+    jd.lower = lim.lower;
+    jd.upper = lim.upper;
+    return true;
+  }
+
+  /// Every moving link, with the fixed links merged into it, has a positive-definite inertia.
+  bool checkInertias(const control::ArmDescription& d) {
     for (std::size_t i = 0; i < d.joints.size(); ++i) {
       const auto& in = d.joints[i].inertial;
       const Eigen::SelfAdjointEigenSolver<Mat3> es(in.inertia, Eigen::EigenvaluesOnly);
-      if (!(es.eigenvalues().minCoeff() > 0)) {
-        fail("link '" + d.joints[i].child_link + "' <inertial>",
-             "found principal moment " + fmt(es.eigenvalues().minCoeff()) +
-                 " (with merged fixed links); allowed a positive-definite inertia (kg m^2)");
-        return std::nullopt;
-      }
+      if (!(es.eigenvalues().minCoeff() > 0))
+        return fail("link '" + d.joints[i].child_link + "' <inertial>",
+                    "found principal moment " + fmt(es.eigenvalues().minCoeff()) +
+                        " (with merged fixed links); allowed a positive-definite inertia (kg m^2)");
     }
+    return true;
+  }
 
-    // End effector: everything after the sensor frame, in the sensor frame.
+  /// End effector: everything after the sensor frame, in the sensor frame, and its contact tip.
+  bool readTool(const Chain& c, const ArmRequest& req, control::ArmDescription& d) {
     Iso3 S = Iso3::Identity();
     Composite tool_body;
     const Sink tool_sink{&tool_body, &d.tool_visuals, &d.tool_capsule};
     bool have_collision = false;
-    for (std::size_t i = sensor_idx + 1; i <= tool_idx; ++i) {
-      const auto& link = *path[i];
+    for (std::size_t i = c.sensor_idx + 1; i <= c.tool_idx; ++i) {
+      const auto& link = *c.path[i];
       const auto& j = *link.parent_joint;
-      if (!finite(j.parent_to_joint_origin_transform)) {
-        fail("joint '" + j.name + "' <origin>",
-             "found a non-finite number; allowed finite numbers");
-        return std::nullopt;
-      }
+      if (!finite(j.parent_to_joint_origin_transform))
+        return fail("joint '" + j.name + "' <origin>",
+                    "found a non-finite number; allowed finite numbers");
       S = S * toIso(j.parent_to_joint_origin_transform);
-      if (!addLink(link, S, tool_sink)) return std::nullopt;
-      if (!addBranches(link, next(i), S, tool_sink)) return std::nullopt;
-      for (const auto& c : link.collision_array) {
-        if (have_collision || !c || !c->geometry) continue;
+      if (!addLink(link, S, tool_sink) || !addBranches(link, c.next(i), S, tool_sink)) return false;
+      for (const auto& col : link.collision_array) {
+        if (have_collision || !col || !col->geometry) continue;
         const std::string where = "link '" + link.name + "' <collision>";
-        if (!finite(c->origin)) {
-          fail(where, "found a non-finite origin; allowed finite numbers");
-          return std::nullopt;
-        }
-        if (c->geometry->type != urdf::Geometry::SPHERE) continue;
+        if (!finite(col->origin))
+          return fail(where, "found a non-finite origin; allowed finite numbers");
+        if (col->geometry->type != urdf::Geometry::SPHERE) continue;
         Shape s;
-        if (!toShape(*c->geometry, where, s)) return std::nullopt;
-        s.origin = S * toIso(c->origin);
+        if (!toShape(*col->geometry, where, s)) return false;
+        s.origin = S * toIso(col->origin);
         d.tool_collision = s;
         have_collision = true;
       }
     }
     d.sensor_to_tool = S;
-    if (!have_collision) {
-      // The contact tip: a sphere whose far point along the tool frame's z axis is the tool point,
-      // an aluminium ball of its size, in the end effector (the model and the simulator alike).
-      const double r = req.tip_radius;
-      if (!(std::isfinite(r) && r > 0)) {
-        fail("arm.tip_radius", "found " + fmt(r) + "; allowed a radius > 0 m");
-        return std::nullopt;
-      }
-      Shape tip;
-      tip.kind = Shape::Kind::kSphere;
-      tip.size = Vec3(r, 0, 0);
-      tip.origin = Iso3::Identity();
-      tip.origin.translation() = S * Vec3(0, 0, -r);
-      tip.rgba = {0.90f, 0.15f, 0.15f, 1.0f};
-      const double mass = kAluminiumDensity * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-      tool_body.add(mass, tip.origin.translation(), Mat3::Identity() * (0.4 * mass * r * r));
-      d.tool_collision = tip;
-      if (!d.tool_visuals.empty()) d.tool_visuals.push_back(tip);
-      char buf[224];
-      std::snprintf(buf, sizeof buf,
-                    "no contact tip (a <collision> sphere between '%s' and '%s'): added a sphere "
-                    "of radius %g mm (%.3g g of aluminium) with its far point at the tool frame "
-                    "(arm.tip_radius)",
-                    sensor_frame.c_str(), tool_frame.c_str(), 1e3 * r, 1e3 * mass);
-      notices_.push_back(buf);
-    }
+    if (!have_collision && !addTip(c, req.tip_radius, S, tool_body, d)) return false;
     d.tool = tool_body.combined();
+    return true;
+  }
+
+  /// The contact tip: a sphere whose far point along the tool frame's z axis is the tool point,
+  /// an aluminium ball of its size, in the end effector (the model and the simulator alike).
+  bool addTip(const Chain& c, double r, const Iso3& S, Composite& tool_body,
+              control::ArmDescription& d) {
+    if (!(std::isfinite(r) && r > 0))
+      return fail("arm.tip_radius", "found " + fmt(r) + "; allowed a radius > 0 m");
+    Shape tip;
+    tip.kind = Shape::Kind::kSphere;
+    tip.size = Vec3(r, 0, 0);
+    tip.origin = Iso3::Identity();
+    tip.origin.translation() = S * Vec3(0, 0, -r);
+    tip.rgba = {0.90f, 0.15f, 0.15f, 1.0f};
+    const double mass = kAluminiumDensity * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    tool_body.add(mass, tip.origin.translation(), Mat3::Identity() * (0.4 * mass * r * r));
+    d.tool_collision = tip;
+    if (!d.tool_visuals.empty()) d.tool_visuals.push_back(tip);
+    char buf[224];
+    std::snprintf(buf, sizeof buf,
+                  "no contact tip (a <collision> sphere between '%s' and '%s'): added a sphere "
+                  "of radius %g mm (%.3g g of aluminium) with its far point at the tool frame "
+                  "(arm.tip_radius)",
+                  c.sensor_frame.c_str(), c.tool_frame.c_str(), 1e3 * r, 1e3 * mass);
+    notices_.push_back(buf);
+    return true;
+  }
+
+  /// The held side joints and the meshes, one note each.
+  void finalNotices() {
     if (!held_.empty()) {
       std::string names;
       for (std::size_t i = 0; i < held_.size() && i < 4; ++i)
@@ -715,11 +722,7 @@ class Loader {
                          ": links drawn as capsules between the joint origins; collision "
                          "uses the contact tip only");
     }
-    d.notices = notices_;
-    return d;
   }
-
- private:
   /// Counts a mesh visual as found or missing (file:// and relative names against the URDF's
   /// folder; package:// needs ROS to resolve, so it is missing here).
   void noteMesh(const std::string& filename) {
