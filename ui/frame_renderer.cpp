@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace forcelab::ui {
@@ -44,6 +45,20 @@ void FrameRenderer::shutdown() {
   }
 }
 
+namespace {
+
+/// Milliseconds since `t0` after the GL work so far has finished (`gl` null: no finish), and
+/// moves `t0` to now.
+double lap(const GlApi* gl, std::chrono::steady_clock::time_point& t0) {
+  if (gl != nullptr) gl->Finish();
+  const auto t1 = std::chrono::steady_clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  t0 = t1;
+  return ms;
+}
+
+}  // namespace
+
 void FrameRenderer::makeCurrent() const {
   if (ctx_) ImGui::SetCurrentContext(ctx_);
 }
@@ -58,9 +73,12 @@ FrameLayout FrameRenderer::draw(const Scene& scene, const Snapshot& snap, UiMode
   if (!(io.DeltaTime > 0)) io.DeltaTime = 1.0f / 60.0f;
   const FrameLayout layout = computeLayout(static_cast<int>(io.DisplaySize.x),
                                            static_cast<int>(io.DisplaySize.y), model.layout);
+  if (stages_ != nullptr) gl_.Finish();  // the previous frame's work is not this one's
+  auto t0 = std::chrono::steady_clock::now();
   ImGui::NewFrame();
   drawPanels(model, layout, req);
   ImGui::Render();
+  if (stages_ != nullptr) stages_->build_ms = lap(nullptr, t0);
 
   // Display coordinates -> framebuffer pixels (high-DPI windows have fb larger than display).
   const double sx = fb_w / std::max(1.0, static_cast<double>(io.DisplaySize.x));
@@ -69,13 +87,24 @@ FrameLayout FrameRenderer::draw(const Scene& scene, const Snapshot& snap, UiMode
   gl_.Disable(GL_SCISSOR_TEST);
   gl_.ClearColor(0.1f, 0.1f, 0.12f, 1.0f);
   gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (stages_ != nullptr) stages_->clear_ms = lap(&gl_, t0);
   Viewport vp;
   vp.x = static_cast<int>(std::lround(layout.view_x * sx));
   vp.y = static_cast<int>(std::lround(layout.view_y * sy));
   vp.w = std::max(1, static_cast<int>(std::lround(layout.view_w * sx)));
   vp.h = std::max(1, static_cast<int>(std::lround(layout.view_h * sy)));
   scene_.render(scene, snap, vp, fb_w, fb_h);
-  imgui_.render(ImGui::GetDrawData(), fb_w, fb_h);
+  if (stages_ != nullptr) stages_->scene_ms = lap(&gl_, t0);
+  const ImDrawData* dd = ImGui::GetDrawData();
+  imgui_.render(dd, fb_w, fb_h);
+  if (stages_ != nullptr) {
+    stages_->imgui_ms = lap(&gl_, t0);
+    stages_->vertices = dd->TotalVtxCount;
+    stages_->indices = dd->TotalIdxCount;
+    stages_->commands = 0;
+    for (int n = 0; n < dd->CmdListsCount; ++n)
+      stages_->commands += dd->CmdLists[n]->CmdBuffer.Size;
+  }
   return layout;
 }
 

@@ -15,6 +15,18 @@ struct ImGuiContext;
 
 namespace forcelab::ui {
 
+/// Where one frame's time went, for benchmarks (FrameRenderer::profile): each GL stage ends with a
+/// glFinish, so a stage's figure is the rasteriser's work on it, not only the commands' submission.
+/// Profiling slows the frame down (the stages no longer overlap): the frame's total is measured
+/// without it.
+struct FrameStages {
+  double build_ms = 0;  // ImGui's CPU side: NewFrame, the panels, Render
+  double clear_ms = 0;  // the window's clear
+  double scene_ms = 0;  // the 3-D view (its viewport's clear, the meshes, the lines)
+  double imgui_ms = 0;  // the panels' draw lists
+  int vertices = 0, indices = 0, commands = 0;  // ImGui's draw data
+};
+
 class FrameRenderer {
  public:
   FrameRenderer() = default;
@@ -41,6 +53,9 @@ class FrameRenderer {
   /// windows it wants), Render, into the bound framebuffer cleared to the app's background.
   void drawUi(const std::function<void()>& build, int fb_w, int fb_h);
 
+  /// Times the stages of every following draw() into `*out` (null: off, the default).
+  void profile(FrameStages* out) { stages_ = out; }
+
   const GlApi& gl() const { return gl_; }
   SceneRenderer& scene() { return scene_; }
   const SceneRenderer& scene() const { return scene_; }
@@ -50,6 +65,7 @@ class FrameRenderer {
   ImGuiContext* ctx_ = nullptr;
   SceneRenderer scene_;
   ImGuiRenderer imgui_;
+  FrameStages* stages_ = nullptr;
 };
 
 }  // namespace forcelab::ui
