@@ -85,7 +85,8 @@ FrameLayout FrameRenderer::draw(const Scene& scene, const Snapshot& snap, UiMode
   const double sy = fb_h / std::max(1.0, static_cast<double>(io.DisplaySize.y));
   gl_.Viewport(0, 0, fb_w, fb_h);
   gl_.Disable(GL_SCISSOR_TEST);
-  gl_.ClearColor(0.1f, 0.1f, 0.12f, 1.0f);
+  const ImVec4 panel = panelBackground();  // the fixed panels draw no background of their own
+  gl_.ClearColor(panel.x, panel.y, panel.z, 1.0f);
   gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (stages_ != nullptr) stages_->clear_ms = lap(&gl_, t0);
   Viewport vp;

@@ -152,6 +152,16 @@ FrameLayout computeLayout(int width, int height, const LayoutPrefs& prefs) {
   return l;
 }
 
+ImVec4 panelBackground() {
+  // The current style's WindowBg at its alpha (FrameRenderer::init sets 0.96) over the clear
+  // colour the frame used to have under the panels.
+  const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+  const ImVec4 under(0.1f, 0.1f, 0.12f, 1.0f);
+  const float a = bg.w;
+  return ImVec4(bg.x * a + under.x * (1 - a), bg.y * a + under.y * (1 - a),
+                bg.z * a + under.z * (1 - a), 1.0f);
+}
+
 void strategyPanel(UiModel& m, UiRequests& req) {
   if (m.strategies.empty()) {
     dimText(m, "no strategies registered");
@@ -426,8 +436,10 @@ void drawPanels(UiModel& m, const FrameLayout& l, UiRequests& req) {
   m.widgets.clear();
   m.clipped.clear();
   m.tooltips = 0;
+  // No background: the frame's clear paints panelBackground() under them.
   const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                 ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings;
+                                 ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
+                                 ImGuiWindowFlags_NoBackground;
   ImGui::SetNextWindowPos(l.control_pos, ImGuiCond_Always);
   ImGui::SetNextWindowSize(l.control_size, ImGuiCond_Always);
   if (ImGui::Begin("forcelab", nullptr, fixed)) {

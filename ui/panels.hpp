@@ -16,8 +16,8 @@
 #include "control/model/types.hpp"
 #include "control/strategies/params.hpp"
 #include "ui/charts.hpp"
-#include "ui/expect_panel.hpp"
 #include "ui/commands.hpp"
+#include "ui/expect_panel.hpp"
 #include "ui/plot.hpp"
 #include "ui/snapshot.hpp"
 
@@ -271,6 +271,13 @@ struct FrameLayout {
   float width = 1, height = 1;                         // the window
 };
 FrameLayout computeLayout(int width, int height, const LayoutPrefs& prefs = {});
+
+/// The fixed panels' background (opaque): the current ImGui style's WindowBg at its alpha over the
+/// frame's old clear colour, the colour they always showed (needs a current ImGui context). The
+/// left column and the plots are drawn without a background of their own
+/// (ImGuiWindowFlags_NoBackground): the frame's clear paints it. On Mesa's llvmpipe a blended,
+/// textured quad over 60 % of the window was the frame's largest single fill.
+ImVec4 panelBackground();
 
 /// The running strategy's entry (m.active), or nullptr.
 const StrategyEntry* activeEntry(const UiModel& m);
