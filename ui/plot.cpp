@@ -54,6 +54,37 @@ void fitRange(double& lo, double& hi) {
   }
 }
 
+void simplifyPolyline(ImVector<ImVec2>& pts, float tol) {
+  if (pts.Size < 3 || !(tol > 0)) return;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  int kept = 1;  // pts[0, kept) are the output so far; pts[kept - 1] is the anchor
+  ImVec2 a = pts[0];
+  float lo = -kInf, hi = kInf, dmax = 0;  // directions from the anchor that keep every point
+  for (int i = 1; i < pts.Size; ++i) {
+    const ImVec2 p = pts[i];
+    const float dx = p.x - a.x, dy = p.y - a.y, d = std::hypot(dx, dy);
+    const float th = std::atan2(dy, dx);
+    // p can end the anchor's segment if it leaves none of the points passed over farther than
+    // tol from it and does not turn back short of one of them (a spike's tip is never cut off).
+    const bool fits = d + tol >= dmax && (d <= tol || (th >= lo && th <= hi));
+    if (!fits) {
+      a = pts[i - 1];  // the previous point is kept and becomes the anchor; p is seen again
+      pts[kept++] = a;
+      lo = -kInf, hi = kInf, dmax = 0;
+      --i;
+      continue;
+    }
+    if (d > tol) {
+      const float h = std::asin(tol / d);
+      lo = std::max(lo, th - h);
+      hi = std::min(hi, th + h);
+    }
+    dmax = std::max(dmax, d);
+  }
+  pts[kept++] = pts.back();
+  pts.resize(kept);
+}
+
 namespace {
 
 const ImU32 kBg = IM_COL32(22, 24, 28, 255), kGrid = IM_COL32(70, 74, 84, 255),
@@ -318,6 +349,7 @@ int drawMinMax(ImDrawList* dl, const PlotSeries& s, const Axes& ax, ImVector<ImV
     if (t > ax.t1) break;
   }
   flush();
+  simplifyPolyline(pts, kPolylineTolerance);
   strokeSeries(dl, s, pts, 1.5f);
   return pts.Size;
 }

@@ -85,6 +85,19 @@ Ticks axisTicks(double lo, double hi, int max_ticks);
 /// t = 1e17 where doubles are 16 apart, widens around its middle).
 void fitRange(double& lo, double& hi);
 
+/// How far (pixels) a point the plot leaves out may lie from the line drawn in its place. Lines are
+/// 1.5 px wide and anti-aliased: a quarter pixel moves an edge pixel's coverage by at most a
+/// quarter, a change of a few levels in its blend, never a pixel more or less of the line.
+inline constexpr float kPolylineTolerance = 0.25f;
+
+/// Drops the points of a polyline that lie within `tol` pixels of the line drawn in their place
+/// (Zhao and Saalfeld's sleeve, one pass): each segment kept leaves its first point in a direction
+/// inside every dropped point's tolerance cone and ends no nearer than any of them, so every
+/// dropped point is within `tol` of the segment that replaces it and a peak is never cut. The
+/// first and last points are kept. On a plot the min/max columns of a steady or slowly changing
+/// signal collapse into a few long segments: fewer triangles for the rasteriser to set up.
+void simplifyPolyline(ImVector<ImVec2>& pts, float tol);
+
 /// Draws the plot in a child region of `size` (negative: fill available space), with a small
 /// toolbar (window, pause, auto-y) when `toolbar` is true.
 PlotFrame scrollPlot(const char* id, std::span<const PlotSeries> series, PlotState& state,

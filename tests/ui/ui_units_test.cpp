@@ -1,7 +1,10 @@
 // Pure-CPU parts of ui/: camera projection, trail, telemetry ring, tick steps, layout.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "ui/panels.hpp"
 #include "ui/plot.hpp"
@@ -149,6 +152,73 @@ TEST(Plot, RangesAreFittedToWhatPixelsCanShow) {
   fitRange(lo, hi);
   EXPECT_EQ(lo, 0);
   EXPECT_EQ(hi, 5);
+}
+
+namespace {
+
+/// Distance from p to the segment ab.
+float segmentDistance(ImVec2 p, ImVec2 a, ImVec2 b) {
+  const float vx = b.x - a.x, vy = b.y - a.y, l2 = vx * vx + vy * vy;
+  const float t = l2 > 0 ? std::clamp(((p.x - a.x) * vx + (p.y - a.y) * vy) / l2, 0.f, 1.f) : 0;
+  return std::hypot(p.x - a.x - t * vx, p.y - a.y - t * vy);
+}
+
+/// The largest distance from a point of `in` to the polyline `out`.
+float worstDistance(const std::vector<ImVec2>& in, const ImVector<ImVec2>& out) {
+  float worst = 0;
+  for (const ImVec2& p : in) {
+    float best = std::numeric_limits<float>::infinity();
+    for (int k = 1; k < out.Size; ++k)
+      best = std::min(best, segmentDistance(p, out[k - 1], out[k]));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+ImVector<ImVec2> toVector(const std::vector<ImVec2>& v) {
+  ImVector<ImVec2> out;
+  for (const ImVec2& p : v) out.push_back(p);
+  return out;
+}
+
+}  // namespace
+
+// A plot's polyline keeps what a 1.5 px line shows: a straight run is two points, every point left
+// out is within the tolerance of the line drawn, and a one-column spike (an impact) keeps its tip.
+TEST(Plot, PolylinesDropOnlyPointsTheLineStillPasses) {
+  std::vector<ImVec2> line;
+  for (int i = 0; i < 800; ++i) {
+    const float x = static_cast<float>(i);
+    line.push_back(ImVec2(10.f + x, 300.f - 0.05f * x));
+  }
+  ImVector<ImVec2> pts = toVector(line);
+  simplifyPolyline(pts, kPolylineTolerance);
+  EXPECT_EQ(pts.Size, 2);
+  EXPECT_LE(worstDistance(line, pts), kPolylineTolerance * 1.001f);
+
+  // A slow sine with min/max pairs (two points a column where it moves), one spike and a tip that
+  // comes back along its own column (min, then max, then a point below the max at the same x).
+  std::vector<ImVec2> wave;
+  for (int i = 0; i < 800; ++i) {
+    const float x = static_cast<float>(i), y = 200.f + 60.f * std::sin(0.01f * x);
+    wave.push_back(ImVec2(x, y));
+    if (i % 7 == 0) wave.push_back(ImVec2(x, y + 0.8f));
+    if (i == 400) wave.push_back(ImVec2(x, 20.f));  // the spike's tip
+    if (i == 600) {
+      wave.push_back(ImVec2(x, y - 30.f));
+      wave.push_back(ImVec2(x, y - 15.f));
+    }
+  }
+  pts = toVector(wave);
+  simplifyPolyline(pts, kPolylineTolerance);
+  EXPECT_LT(pts.Size, static_cast<int>(wave.size()) / 2);
+  // The tolerance with float rounding at a few hundred pixels (1e-4 px) on top.
+  EXPECT_LE(worstDistance(wave, pts), kPolylineTolerance + 1e-3f);
+  EXPECT_NE(std::find_if(pts.begin(), pts.end(), [](ImVec2 p) { return p.y == 20.f; }), pts.end())
+      << "the spike's tip was cut off";
+  EXPECT_EQ(pts[0].x, wave.front().x);
+  EXPECT_EQ(pts[pts.Size - 1].x, wave.back().x);
+  EXPECT_EQ(pts[pts.Size - 1].y, wave.back().y);
 }
 
 TEST(UiModel, TakesWhatTheSnapshotKnows) {
