@@ -99,34 +99,15 @@ class UiLoop {
   int frames_ = 0;
 };
 
-void BM_ui_frame_1280x800_with_1kHz_loop(benchmark::State& state) {
-  UiLoop loop;
-  if (const std::string e = loop.start(); !e.empty()) {
-    state.SkipWithError(e.c_str());
-    return;
-  }
-  std::string err;
-  for (auto _ : state) {
-    if (!loop.frame(err)) {
-      state.SkipWithError(err.c_str());
-      break;
-    }
-  }
-  loop.stop(state);
-}
-BENCHMARK(BM_ui_frame_1280x800_with_1kHz_loop)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(5.0);
-
-void BM_ui_frame_stages_1280x800(benchmark::State& state) {
+/// Frames of the app as fast as they come; with `stages`, each one's stages are timed too.
+void uiFrames(benchmark::State& state, bool stages) {
   UiLoop loop;
   if (const std::string e = loop.start(); !e.empty()) {
     state.SkipWithError(e.c_str());
     return;
   }
   ui::FrameStages st;
-  loop.renderer().frame().profile(&st);
+  if (stages) loop.renderer().frame().profile(&st);
   double build = 0, clear = 0, scene = 0, imgui = 0, vtx = 0, idx = 0, cmds = 0;
   std::string err;
   for (auto _ : state) {
@@ -138,16 +119,27 @@ void BM_ui_frame_stages_1280x800(benchmark::State& state) {
     vtx += st.vertices, idx += st.indices, cmds += st.commands;
   }
   loop.renderer().frame().profile(nullptr);
-  const double n = static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
-  state.counters["build_ms"] = build / n;
-  state.counters["clear_ms"] = clear / n;
-  state.counters["scene_ms"] = scene / n;
-  state.counters["imgui_ms"] = imgui / n;
-  state.counters["imgui_vertices"] = vtx / n;
-  state.counters["imgui_indices"] = idx / n;
-  state.counters["imgui_commands"] = cmds / n;
+  if (stages) {
+    const double n =
+        static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+    state.counters["build_ms"] = build / n;
+    state.counters["clear_ms"] = clear / n;
+    state.counters["scene_ms"] = scene / n;
+    state.counters["imgui_ms"] = imgui / n;
+    state.counters["imgui_vertices"] = vtx / n;
+    state.counters["imgui_indices"] = idx / n;
+    state.counters["imgui_commands"] = cmds / n;
+  }
   loop.stop(state);
 }
+
+void BM_ui_frame_1280x800_with_1kHz_loop(benchmark::State& state) { uiFrames(state, false); }
+BENCHMARK(BM_ui_frame_1280x800_with_1kHz_loop)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(5.0);
+
+void BM_ui_frame_stages_1280x800(benchmark::State& state) { uiFrames(state, true); }
 BENCHMARK(BM_ui_frame_stages_1280x800)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 }  // namespace
