@@ -65,13 +65,20 @@ bool ImGuiRenderer::init(const GlApi& gl, std::string& err) {
   gl.BindVertexArray(0);
 
   ImGuiIO& io = ImGui::GetIO();
+  // Every fragment ImGui draws samples the font atlas (a solid fill samples its white texel).
+  // Nearest sampling is exact for what forcelab draws: the default font is a bitmap font placed on
+  // whole pixels at 1:1 (no oversampling), so a glyph's texels land on pixel centres. Only the
+  // baked anti-aliased lines need bilinear filtering: they are left out of the atlas, and ImGui
+  // draws those lines' anti-aliasing as geometry. On Mesa's llvmpipe, the software rasteriser,
+  // bilinear sampling cost about a fifth of the panels' fill.
+  io.Fonts->Flags |= ImFontAtlasFlags_NoBakedLines;
   unsigned char* pixels = nullptr;
   int w = 0, h = 0;
   io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
   gl.GenTextures(1, &font_tex_);
   gl.BindTexture(GL_TEXTURE_2D, font_tex_);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   gl.PixelStorei(GL_UNPACK_ROW_LENGTH, 0);
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
   gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
