@@ -268,8 +268,9 @@ const CycleResult& ControlStack::cycle(double t, const ResolverSample& joints) n
   }
   const auto t_s = Clock::now();
   setRoutine(routine_us_, Routine::kLaw, t_l, t_s);
-  const SafetyInput si{state_.q,       state_.qd,        state_.sig.mez_forc, state_.sig.mez_xvel,
-                       data_.singular, port_.accepted(), joints.seq,          finite};
+  const bool singular = data_.singular || !(data_.rcond >= kSingularStopRcond);
+  const SafetyInput si{state_.q, state_.qd,        state_.sig.mez_forc, state_.sig.mez_xvel,
+                       singular, port_.accepted(), joints.seq,          finite};
   result_.safety = safety_.apply(si, tau);
   const auto t_e = Clock::now();
   setRoutine(routine_us_, Routine::kSafety, t_s, t_e);

@@ -17,7 +17,7 @@
 //   a joint speed (eq. 27 velocity) above that joint's limit (URDF velocity; 0: none);
 //   the tool speed (norm of MezXVel's x, y, z) above max_speed;
 //   the tool angular speed (norm of MezXVel's rx, ry, rz) above max_turn (0: none);
-//   a singular Jacobian.
+//   a singular Jacobian: ArmData::rcond below kSingularStopRcond (below).
 // The watchdogs come first: with a dead sensor the force check reads a stale value, and with
 // frozen resolvers every speed reads zero.
 #pragma once
@@ -74,11 +74,22 @@ struct SafetyLimits {
   HoldConfig hold;
 };
 
+/// The singular-Jacobian stop's band: rcond ((sigma_min / sigma_max)^2 of the task Jacobian)
+/// below 1e-4, i.e. sigma_min / sigma_max below 0.01: the DD Arm II's wrist within 0.01 rad
+/// (0.57 deg) of alignment. The band must be wide enough that a sampled loop cannot step over it:
+/// a wrist crossing q5 = 0 at w rad/s moves w T per cycle, and a band of +-0.01 rad has a sample
+/// in it for any w below 6 rad/s at 300 Hz (the joint speed limits stop the arm first). The
+/// factorization's own threshold (kSingularRcond, 1e-8: +-1e-4 rad) is where the inverse
+/// kinematics must be damped, not where the arm must stop: as a stop it was stepped over by any
+/// wrist faster than 0.06 rad/s whose samples happened to straddle it (issue 18: the +ry turn of
+/// Teleop.TurningIntoTheWristSingularityStops passed q5 = 0 unstopped with rx/ry Kp 60).
+inline constexpr double kSingularStopRcond = 1e-4;
+
 struct SafetyInput {
-  VecJ q, qd;  // joint angles and velocities
-  Vec6 f_m;    // measured force, task frame
-  Vec6 xd;     // tool twist, task frame
-  bool singular = false;
+  VecJ q, qd;                      // joint angles and velocities
+  Vec6 f_m;                        // measured force, task frame
+  Vec6 xd;                         // tool twist, task frame
+  bool singular = false;           // rcond below kSingularStopRcond (or not finite)
   std::uint64_t sensor_sets = 0;   // strain-gauge sets accepted so far
   std::uint64_t resolver_seq = 0;  // sequence number of the joint reading
   bool resolver_finite = true;     // the joint reading was finite

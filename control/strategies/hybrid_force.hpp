@@ -58,11 +58,20 @@ inline constexpr ParamSpec kKvSpec{
         "active damping on force axes and velocity gain on free axes (eq. 1-6, 25); paper used "
         "10 N s/m on the real arm. Rotational defaults are small because the wrist is light "
         "(joint 6: 0.001 kg m^2): Kv T / I must stay well below 2 at 300 Hz"};
+// Kp about the tool's x and y holds the tool upright while it presses: with its tip held on the
+// surface (friction), the tool can only turn about the tip, and the arm's push through the wrist
+// centre L = 0.2 m above it tips it over once F L exceeds the stiffness the actuators deliver,
+// s Kp (a column buckling: F_cr = s Kp / L). At 30 N m/rad a 35 % actuator error (s = 0.65) put
+// F_cr at 97 N, under the 106-134 N strike of the arm sagging onto a 2e4 N/m table (the sag
+// alone, with no free-air switch, struck at 106 N), and the tool rocked to 0.7 rad until the
+// joint speed limit stopped it (issue 18). 60 N m/rad keeps F_cr above the 150 N force limit
+// down to s = 0.5. It is also the translational stiffness seen through the tool's lever
+// (1500 N/m x 0.2^2 m^2), so neither end of the tool is the soft one.
 inline constexpr ParamSpec kKpSpec{
     .name = "Kp",
     .unit = "N/m",
     .rot_unit = "N m/rad",
-    .def = axes6(1500, 1500, 1500, 30, 30, 3),
+    .def = axes6(1500, 1500, 1500, 60, 60, 3),
     .min = 0,
     .max = 1e5,
     .doc = "position stiffness on free (position-controlled) axes (eq. 25)"};

@@ -4,14 +4,12 @@
 // Proportional control (eq. 1, Kfp 0.5) presses and keeps the steady-state error eq. 1 predicts
 // for the actuator error; integral control (eq. 2) compensates the error (zero steady state).
 // The 0.65 run used to end in a joint speed (or singular Jacobian) stop: released onto the table by
-// the actuators' gravity deficit, the tool struck it at 134 N and, held upright by only 0.65 x the
-// free axes' 30 N m/rad, buckled and rocked +-1.2 rad at 5 rad/s (issue 18). Through the real
-// program and real Bullet.
-//
-// NOT YET FIXED (issue 18, open): a 60 N m/rad rx/ry default (hybrid_force.hpp) made both tests
-// pass, but it kept the +ry turn of Teleop.TurningIntoTheWristSingularityStops from reaching the
-// wrist singularity, so it was not kept; the tests are disabled until the cause is fixed (run them
-// with --gtest_also_run_disabled_tests).
+// the actuators' gravity deficit, the tool struck it at 106-134 N and, held upright by only
+// 0.65 x the free axes' 30 N m/rad (buckling load s Kp / L = 97 N at the 0.2 m lever), buckled
+// and rocked to 0.7 rad into the stop (issue 18). The rx/ry Kp default is 60 N m/rad
+// (hybrid_force.hpp); the singular-Jacobian stop's band (safety_filter.hpp, kSingularStopRcond)
+// is wide enough that the stiffer wrist's +ry turn of Teleop.TurningIntoTheWristSingularityStops
+// no longer steps over it. Through the real program and real Bullet.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -49,7 +47,7 @@ double maxAbs(const ft::Log& log, const std::string& col, double t0, double t1) 
 // (1 - s) and with the tool's tilt, whose pose the prediction takes from the resolvers). The tool
 // stays upright within 0.5 rad (it tilts by the gravity deficit's moment over s Kp, 0.2 rad at
 // s = 0.65) and turns at under 3 rad/s (the rocking was 5 rad/s).
-TEST(Findings, DISABLED_ProportionalKeepsEquation1ErrorUnderActuatorError) {
+TEST(Findings, ProportionalKeepsEquation1ErrorUnderActuatorError) {
   double err[2];
   const double scales[2] = {0.8, 0.65};
   for (int i = 0; i < 2; ++i) {
@@ -82,7 +80,7 @@ TEST(Findings, DISABLED_ProportionalKeepsEquation1ErrorUnderActuatorError) {
 // Integral control compensates the same actuator errors: zero steady-state error (within 0.3 N:
 // the integral law's noise wander under 0.1 N sensor noise and its weight-compensation residue,
 // 2.5 % of 12 N), no stop, contact held over the last 5 s.
-TEST(Findings, DISABLED_IntegralCompensatesActuatorError) {
+TEST(Findings, IntegralCompensatesActuatorError) {
   for (double s : {0.8, 0.65}) {
     ft::TempDir dir("forcelab-findings");
     const auto r = ft::runScenario(dir, ft::scenarioText(issue18Press(s, "{type: integral}")));

@@ -27,17 +27,20 @@ ft::ScenarioRun run(const std::string& body) {
 // Paper sec. 7: integral control "compensated for inaccuracies in the actuator torques, and
 // provided zero steady state error". With torque_scale 0.85 the arm also sags onto the table (the
 // missing 15% of gravity compensation, ~23 N at the tool): the integrator must absorb that too.
-// Tolerance 2% of 10 N on the mean of TrueForc (the simulator's own contact force) over 3-4 s:
-// contact at ~0.33 s, the slow pole ~s Kfi = 5 /s has decayed by e^-13 by then; the noise-driven
-// wander (~0.15 N std, correlation ~0.2 s) averages to ~0.04 N over 1 s. The force the controller
+// Tolerance 2% of 10 N on the mean of TrueForc (the simulator's own contact force) over 4-6 s:
+// contact at ~0.33 s, the slow pole ~s Kfi = 5 /s has decayed by e^-18 by then; the noise-driven
+// wander (~0.15 N std, correlation ~0.2 s) averages to ~0.03 N over 2 s. The force the controller
 // sees, MezForc, must be on the reference within 0.5% (0.05 N: the same wander): that separates
 // the control law's zero steady-state error from any sensing offset between MezForc and TrueForc.
+// (The window was 3-4 s: there the 1 s means still swing by 0.05-0.13 N as the tilted tool
+// settles after the impact, 9.87 N over 2-3 s and 10.054 N over 3-4 s with rx/ry Kp 60, 9.89 and
+// 9.961 with 30; from 4 s to 8 s every 1 s mean is within 0.012 N of 10 N with either.)
 TEST(Issue2Slice, IntegralReachesReferenceDespiteTorqueScale) {
   const auto r =
-      run("duration: 4.0\nactuator: {torque_scale: 0.85}\ncontroller: {type: integral}\n" +
+      run("duration: 6.0\nactuator: {torque_scale: 0.85}\ncontroller: {type: integral}\n" +
           std::string(kPress));
-  const double f = ft::mean(ft::window(r.log, "TrueForc[2]", 3.0, 4.0));
-  const double m = ft::mean(ft::window(r.log, "MezForc[2]", 3.0, 4.0));
+  const double f = ft::mean(ft::window(r.log, "TrueForc[2]", 4.0, 6.0));
+  const double m = ft::mean(ft::window(r.log, "MezForc[2]", 4.0, 6.0));
   std::printf("[slice] integral, torque_scale 0.85: TrueForc %.3f N, MezForc %.3f N (ref 10)\n", f,
               m);
   EXPECT_NEAR(m, 10.0, 0.05);
