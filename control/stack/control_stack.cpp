@@ -141,7 +141,9 @@ void ControlStack::start(double t, const VecJ& q, const StrainGaugeSet* gauges) 
   lp_.reset(Vec6::Zero());
   deriv_.reset(Vec6::Zero());
   hybrid_.reset();
+  hybrid_.settle(HybridSwitch::kStartSettleTicks);
   state_.sig.shybrid = hybrid_.mode();
+  tick_xvel_.setZero();  // the arm starts at rest
   interp_.reset(Vec6::Zero());
   deflection_.setZero();
   bias_sum_.setZero();
@@ -191,6 +193,7 @@ void ControlStack::clearStop() noexcept {
   if (!safety_.stopped()) return;
   safety_.clear();
   holding_ = false;
+  tick_xvel_ = state_.sig.mez_xvel.head<3>();  // the 150 Hz process was frozen in the stop
   // From the held state: the present pose, and the reference offset at which the law, at rest,
   // carries the load the hold's torque carries (zero for a law whose integrator takes it on in
   // reset()).
@@ -218,12 +221,19 @@ void ControlStack::interpolatorProcess() noexcept {
   deflection_ = interp_.step();
   PaperSignals& z = state_.sig;
   if (info_ != nullptr && info_->hybrid) {
-    result_.to_force_mask = hybrid_.update(z.mez_forc);
+    // The tool's inertial force on the sensor, m a, from the change of its measured velocity over
+    // one tick (hybrid_switch.hpp: the entry discounts it). Rotations: none (the tool's 0.4 g m^2
+    // about the sensor turns no reading near the switch's thresholds).
+    Vec6 f_inertia = Vec6::Zero();
+    f_inertia.head<3>() = model_->tool_mass / interp_period_ * (z.mez_xvel.head<3>() - tick_xvel_);
+    if (!f_inertia.allFinite()) f_inertia.setZero();
+    result_.to_force_mask = hybrid_.update(z.mez_forc, f_inertia);
   } else {
     // Impedance, position and joint-space laws do not use the hybrid selection: every axis is
     // position-commanded (and the switch starts afresh if a hybrid law comes back).
     hybrid_.reset();
   }
+  tick_xvel_ = z.mez_xvel.head<3>();
   z.shybrid = hybrid_.mode();
   for (int i = 0; i < kAxes; ++i) {
     const bool lin = i < 3;

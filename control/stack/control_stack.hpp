@@ -163,6 +163,7 @@ class ControlStack {
   ParamValues params_;
   double dt_ = 1.0 / 300, next_interp_t_ = 0, interp_period_ = 1.0 / 150;
   Vec6 deflection_ = Vec6::Zero();
+  Vec3 tick_xvel_ = Vec3::Zero();  // the tool's velocity (MezXVel x, y, z) at the last 150 Hz tick
   GaugeVec bias_sum_ = GaugeVec::Zero();
   int bias_count_ = 0;
   Mat3 R0_ = Mat3::Identity();  // tool orientation at start: MezP's rotations are relative to it

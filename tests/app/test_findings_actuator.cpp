@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "common/eq1.hpp"
 #include "common/run_forcelab.hpp"
@@ -72,6 +73,20 @@ TEST(Findings, ProportionalKeepsEquation1ErrorUnderActuatorError) {
     EXPECT_EQ(std::count(c.begin(), c.end(), 0.0), 0) << s;
     EXPECT_LT(tilt, 0.5) << s;
     EXPECT_LT(turn, 3.0) << s;
+    // No entry into force control before the tool touches (issue 18: at 0.65 the sag's inertial
+    // 2.3-2.6 N on the sensor turned z to force control in free air at 0.007 s, 0.19 s before
+    // contact; hybrid_switch.hpp): the first force-mode row comes at or after the first contact.
+    const auto& t = r.log["t"];
+    const auto& mode = r.log["SHybrid[2]"];
+    const auto& touch = r.log["contact"];
+    const auto first = [&](const std::vector<double>& v) {
+      for (std::size_t k = 0; k < v.size(); ++k)
+        if (v[k] > 0.5) return t[k];
+      return 1e9;
+    };
+    std::printf("[proportional] torque_scale %.2f: first contact %.4f s, first force mode %.4f s\n",
+                s, first(touch), first(mode));
+    EXPECT_GE(first(mode), first(touch)) << s;
   }
   EXPECT_GT(err[0], 1.0);  // a real steady-state error, not noise
   EXPECT_GT(err[1], err[0] + 1.0);

@@ -255,6 +255,37 @@ TEST(HybridSwitch, EntersAboveToForceOnOneTick) {
   EXPECT_EQ(h.update(fz(5)), 0u);  // already in force: no new entry
 }
 
+// Issue 18's free-air entry: the sensor reads the tool's own m a (0.57 kg at 4.2 m/s^2: 2.4 N)
+// with no contact. Discounted, it makes no entry; the same reading with the tool decelerating (a
+// contact stopping it: m a < 0) enters on that tick, as does a reading the inertia explains only
+// in part. The discount never raises the value compared: a tool accelerating out of the surface
+// (m a < 0 with no contact, 1.9 N read) does not enter.
+TEST(HybridSwitch, TheToolsOwnInertiaMakesNoEntry) {
+  control::HybridSwitch h;
+  ASSERT_EQ(h.configure({{false, false, true, false, false, false}, 2.0, 1.0, true}), "");
+  EXPECT_EQ(h.update(fz(2.4), fz(2.4)), 0u);
+  EXPECT_EQ(h.update(fz(2.6), fz(2.1)), 0u);  // 0.5 N left: below 2 N
+  EXPECT_EQ(h.update(fz(1.9), fz(-3.0)), 0u);
+  EXPECT_FALSE(h.mode().force(2));
+  EXPECT_EQ(h.update(fz(4.5), fz(2.1)), 1u << 2);  // 2.4 N beyond the inertia: contact
+  h.reset();
+  EXPECT_EQ(h.update(fz(2.1), fz(-3.0)), 1u << 2);  // decelerating: enters on the raw force
+}
+
+// The start-up settle: after settle(2) the next two ticks make no entry, whatever the force; the
+// third enters. A reset ends it (a running arm never waits).
+TEST(HybridSwitch, StartUpSettleDelaysOnlyTheFirstTicks) {
+  control::HybridSwitch h;
+  ASSERT_EQ(h.configure({{false, false, true, false, false, false}, 2.0, 1.0, true}), "");
+  h.settle(control::HybridSwitch::kStartSettleTicks);
+  EXPECT_EQ(h.update(fz(5)), 0u);
+  EXPECT_EQ(h.update(fz(5)), 0u);
+  EXPECT_EQ(h.update(fz(5)), 1u << 2);
+  h.settle(2);
+  h.reset();
+  EXPECT_EQ(h.update(fz(5)), 1u << 2);
+}
+
 TEST(HybridSwitch, ReleasesOnlyAfterConsecutiveTicksBelowFromForce) {
   control::HybridSwitch h;
   ASSERT_EQ(h.configure({{false, false, true, false, false, false}, 2.0, 1.0, true, 3}), "");
