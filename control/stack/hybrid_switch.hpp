@@ -25,8 +25,10 @@
 // change of eq. 27's tool velocity over one 150 Hz tick, which the stack passes as m a). The
 // correction only ever lowers the value the entry compares (min(f, f - m a)): a contact
 // decelerates the tool (a < 0 into the surface), so an impact enters as fast as before, and the
-// velocity's quantisation noise (16-bit resolvers through eq. 27 and a 6.7 ms difference: about
-// 0.5 m/s^2, 0.3 N on this tool) can at worst delay an entry by a tick, never make one. The
+// velocity's noise (16-bit resolvers through eq. 27 and a 6.7 ms difference; m a on z measured
+// on the DD Arm II under integral control: std 0.22 N at rest, 0.33 N moving at 0.05 m/s, peaks
+// 0.9 N) can at worst delay an entry whose reading is within 0.9 N of to_force by a tick or so,
+// never make one. The
 // release is left on the raw force: a tool pulled away accelerates out of the surface, which the
 // correction must not mistake for contact. Persistence was not used: the inertial reading lasts
 // as long as the acceleration (30 ms here), a real impact must not wait (above).
