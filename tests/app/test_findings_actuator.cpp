@@ -4,20 +4,19 @@
 // Proportional control (eq. 1, Kfp 0.5) presses and keeps the steady-state error eq. 1 predicts
 // for the actuator error; integral control (eq. 2) compensates the error (zero steady state).
 // The 0.65 run used to end in a joint speed (or singular Jacobian) stop: released onto the table by
-// the actuators' gravity deficit, the tool struck it at 134 N and, held upright by only 0.65 x the
-// free axes' 30 N m/rad, buckled and rocked +-1.2 rad at 5 rad/s (issue 18). Through the real
-// program and real Bullet.
-//
-// NOT YET FIXED (issue 18, open): a 60 N m/rad rx/ry default (hybrid_force.hpp) made both tests
-// pass, but it kept the +ry turn of Teleop.TurningIntoTheWristSingularityStops from reaching the
-// wrist singularity, so it was not kept; the tests are disabled until the cause is fixed (run them
-// with --gtest_also_run_disabled_tests).
+// the actuators' gravity deficit, the tool struck it at 106-134 N and, held upright by only
+// 0.65 x the free axes' 30 N m/rad (buckling load s Kp / L = 97 N at the 0.2 m lever), buckled
+// and rocked to 0.7 rad into the stop (issue 18). The rx/ry Kp default is 60 N m/rad
+// (hybrid_force.hpp); the singular-Jacobian stop's band (safety_filter.hpp, kSingularStopRcond)
+// is wide enough that the stiffer wrist's +ry turn of Teleop.TurningIntoTheWristSingularityStops
+// no longer steps over it. Through the real program and real Bullet.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "common/eq1.hpp"
 #include "common/run_forcelab.hpp"
@@ -49,7 +48,7 @@ double maxAbs(const ft::Log& log, const std::string& col, double t0, double t1) 
 // (1 - s) and with the tool's tilt, whose pose the prediction takes from the resolvers). The tool
 // stays upright within 0.5 rad (it tilts by the gravity deficit's moment over s Kp, 0.2 rad at
 // s = 0.65) and turns at under 3 rad/s (the rocking was 5 rad/s).
-TEST(Findings, DISABLED_ProportionalKeepsEquation1ErrorUnderActuatorError) {
+TEST(Findings, ProportionalKeepsEquation1ErrorUnderActuatorError) {
   double err[2];
   const double scales[2] = {0.8, 0.65};
   for (int i = 0; i < 2; ++i) {
@@ -74,6 +73,20 @@ TEST(Findings, DISABLED_ProportionalKeepsEquation1ErrorUnderActuatorError) {
     EXPECT_EQ(std::count(c.begin(), c.end(), 0.0), 0) << s;
     EXPECT_LT(tilt, 0.5) << s;
     EXPECT_LT(turn, 3.0) << s;
+    // No entry into force control before the tool touches (issue 18: at 0.65 the sag's inertial
+    // 2.3-2.6 N on the sensor turned z to force control in free air at 0.007 s, 0.19 s before
+    // contact; hybrid_switch.hpp): the first force-mode row comes at or after the first contact.
+    const auto& t = r.log["t"];
+    const auto& mode = r.log["SHybrid[2]"];
+    const auto& touch = r.log["contact"];
+    const auto first = [&](const std::vector<double>& v) {
+      for (std::size_t k = 0; k < v.size(); ++k)
+        if (v[k] > 0.5) return t[k];
+      return 1e9;
+    };
+    std::printf("[proportional] torque_scale %.2f: first contact %.4f s, first force mode %.4f s\n",
+                s, first(touch), first(mode));
+    EXPECT_GE(first(mode), first(touch)) << s;
   }
   EXPECT_GT(err[0], 1.0);  // a real steady-state error, not noise
   EXPECT_GT(err[1], err[0] + 1.0);
@@ -82,7 +95,7 @@ TEST(Findings, DISABLED_ProportionalKeepsEquation1ErrorUnderActuatorError) {
 // Integral control compensates the same actuator errors: zero steady-state error (within 0.3 N:
 // the integral law's noise wander under 0.1 N sensor noise and its weight-compensation residue,
 // 2.5 % of 12 N), no stop, contact held over the last 5 s.
-TEST(Findings, DISABLED_IntegralCompensatesActuatorError) {
+TEST(Findings, IntegralCompensatesActuatorError) {
   for (double s : {0.8, 0.65}) {
     ft::TempDir dir("forcelab-findings");
     const auto r = ft::runScenario(dir, ft::scenarioText(issue18Press(s, "{type: integral}")));
