@@ -352,11 +352,13 @@ TEST(Metrics, AStepWithoutASettledWindowHasNoMeasure) {
 // Issue 18's run, headless through the real program: a 5.26 N press (integral, unidirectional
 // switching), then the tool slides along y at 0.2 m/s until it leaves the table's edge; z stays in
 // force control in free air. forcelab compare gives the peak and no settled step, with why;
-// before, settle_time 0.000, ringing 0 and steady_error -5.26 N read as a perfect press.
+// before, settle_time 0.000, ringing 0 and steady_error -5.26 N read as a perfect press. The tool
+// leaves the table at 3.53 s; the run ends at 4.2 s, before the arm, still sliding, stretches into
+// the singular-Jacobian stop's band (at 4.49 s).
 TEST(Metrics, SlidingOffTheTableIsNoSettledStep) {
   ft::TempDir dir("forcelab-metrics");
   ft::writeText(dir.file("s.yaml"),
-                ft::scenarioText("duration: 4.5\ncontroller: {type: integral}\n"
+                ft::scenarioText("duration: 4.2\ncontroller: {type: integral}\n"
                                  "hybrid: {switching: unidirectional}\ninput:\n"
                                  "  - {t: 0, axes: [0, 0, 0.263, 0, 0, 0]}\n"
                                  "  - {t: 1.5, axes: [0, 1, 0.263, 0, 0, 0]}\n"));

@@ -31,7 +31,7 @@ namespace ft = forcelab::testing;
 namespace fs = std::filesystem;
 namespace sw = forcelab::app::sweep;
 
-// The default press for 2 s. Each (Kfi, Kv[2]) pair is purpose-made for one class (measured; the
+// The default press for 2.5 s. Each (Kfi, Kv[2]) pair is purpose-made for one class (measured; the
 // classes follow from the metrics' definitions, app/analysis/metrics.hpp):
 //  Kv -1 N s/m: outside Kv's range [0, 5000]: invalid (the sweep goes on).
 //  Kfi 2, Kv 20: Kv = m Kfi with m about 10 kg is the stability boundary: the contact bounces
@@ -39,9 +39,10 @@ namespace sw = forcelab::app::sweep;
 //  Kfi 20, Kv 20: far below the boundary: the force grows until the safety filter stops the arm
 //    at 150 N (safety_stop).
 //  Kfi 2, Kv 400 and 1500: far above it: slow, and with eq. 27's lagged velocity the heavy
-//    damping rings (oscillating; 1.1 and 6.6 N RMS in the final window).
+//    damping rings (oscillating; 0.46 and 1.06 N RMS in the final window).
 //  Kfi 20, Kv 1500: the lagged damping's ringing loses the contact (contact_lost).
-//  Kfi 20, Kv 400: inside the stable band, settled within 1 s (settled).
+//  Kfi 20, Kv 400: inside the stable band, settled at 1.4 s (settled; with the free axes'
+//    rx/ry Kp of 60 N m/rad it rings 0.40 N RMS still at 2 s, hence 2.5 s runs).
 const std::string kSpec =
     "scenario: default.yaml\n"
     "seeds: 1\n"
@@ -58,9 +59,9 @@ struct SweepFixture : ::testing::Test {
   ft::TempDir dir{"forcelab-sweep"};
   std::string spec = dir.file("spec.yaml");
   void SetUp() override { ft::writeText(spec, kSpec); }
-  /// A sweep of 2 s runs, or of `duration` s (each key may be overridden once).
+  /// A sweep of 2.5 s runs, or of `duration` s (each key may be overridden once).
   ft::RunResult sweep(const std::string& out, const std::string& extra,
-                      const std::string& duration = "2") {
+                      const std::string& duration = "2.5") {
     return ft::runForcelab("sweep '" + spec + "' --out '" + dir.file(out) +
                            "' --set duration=" + duration + " " + extra);
   }
@@ -159,7 +160,7 @@ TEST_F(SweepFixture, APointIsTheHeadlessRunOfItsOverrides) {
   // expectations, so its points run without them (--no-expect): the file's are about 4 s.
   const auto h = ft::runForcelab("--headless --scenario '" + ft::assetDir() +
                                  "/scenarios/default.yaml' --out '" + dir.file("h") +
-                                 "' --set duration=2 --set controller.gains.Kfi=20 --set "
+                                 "' --set duration=2.5 --set controller.gains.Kfi=20 --set "
                                  "'controller.gains.Kv[2]=400' --set seed=1 --no-expect");
   ASSERT_EQ(h.status, 0) << h.err;
   EXPECT_EQ(text("h/log.csv"), text("s/logs/6.csv"));
@@ -175,7 +176,7 @@ TEST_F(SweepFixture, APointIsTheHeadlessRunOfItsOverrides) {
   forcelab::app::ScenarioError se;
   auto sc = sw::scenarioOfCell(*sd, 1, 2, ft::assetDir(), se);
   ASSERT_TRUE(sc) << se.str();
-  EXPECT_EQ(sc->duration, 2);
+  EXPECT_EQ(sc->duration, 2.5);
   EXPECT_EQ(sc->controller.gains.at("Kfi")[0], 20);
   EXPECT_EQ(sc->controller.gains.at("Kv")[2], 400);
   EXPECT_EQ(sc->seed, 1u);
