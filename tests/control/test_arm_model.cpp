@@ -20,12 +20,6 @@
 namespace forcelab::control {
 namespace {
 
-// Central differences: truncation error ~ h^2/6 |f'''| and rounding ~ eps |f| / h. With
-// |f''|, |f'''| of order 1..10 for a 1.2 m arm and h = 1e-5, truncation ~ 2e-10 and rounding
-// ~ 1e-11 (kinematics) / 1e-9 (dynamics, |tau| ~ 100 N m): 1e-7 relative tolerances leave a
-// margin of 100 while any wrong sign, axis or lever arm shows up at the 1e-2 level.
-constexpr double kH = 1e-5;
-
 class ArmModelTest : public ::testing::Test {
  protected:
   ArmModel m = buildModel(testing::ddArmDescription());
@@ -44,12 +38,6 @@ class ArmModelTest : public ::testing::Test {
     for (int i = 0; i < 6; ++i) q[i] = u(rng);
     return q;
   }
-  Vec6 randomV(double scale) {
-    std::uniform_real_distribution<double> u(-scale, scale);
-    Vec6 v;
-    for (int i = 0; i < 6; ++i) v[i] = u(rng);
-    return v;
-  }
   /// A random configuration well away from singularities (sigma_min of J > 0.05).
   Vec6 regularQ() {
     for (;;) {
@@ -58,28 +46,6 @@ class ArmModelTest : public ::testing::Test {
       const Mat6 J = d.J;
       if (Eigen::JacobiSVD<Mat6>(J).singularValues()[5] > 0.05) return q;
     }
-  }
-  Iso3 toolPose(const Vec6& q) {
-    ArmData t = makeData(m);
-    forwardKinematics(m, t, q);
-    return t.tool_pose;
-  }
-  Mat6 jacobian(const Vec6& q) {
-    ArmData t = makeData(m);
-    fkj(m, t, q);
-    return t.J;
-  }
-  Mat6 massAt(const Vec6& q) {
-    ArmData t;
-    massMatrix(m, t, q);
-    return t.M;
-  }
-  double potential(const Vec6& q) {
-    ArmData t = makeData(m);
-    forwardKinematics(m, t, q);
-    double V = 0;
-    for (int i = 0; i < 6; ++i) V -= m.link[i].mass * m.gravity.dot(t.link_pose[i] * m.link[i].com);
-    return V;
   }
 };
 
