@@ -109,7 +109,7 @@ fuzz_corpus_sweep_spec() { seed "$1" assets/sweeps/*.yaml tests/sweeps/*.yaml; }
 fuzz_corpus_set() { seed "$1" tests/fuzz/corpus-set/*; }
 fuzz_corpus_log() { seed "$1" "$work/run/log.csv"; }
 fuzz_corpus_shard() { seed "$1" "$work/shard/shard.json" "$work/shard/shard.csv"; }
-# The targets run $JOBS at a time (each fuzzer is one process on one core), each for the full
+# The targets run in batches of $JOBS (each fuzzer is one process on one core), each for the full
 # ${FUZZ_SECONDS} s; their results are read in FUZZ_TARGETS' order.
 fuzz_one() {  # fuzz_one TARGET: runs it on its corpus; its exit code in $work/fuzz-TARGET.rc
   local target=$1 corpus artifacts rc
@@ -125,16 +125,16 @@ fuzz_one() {  # fuzz_one TARGET: runs it on its corpus; its exit code in $work/f
   echo "$rc" >"$work/fuzz-$target.rc"
 }
 set +e
-running=0
+batch=()
 for target in $FUZZ_TARGETS; do
   fuzz_one "$target" &
-  running=$((running + 1))
-  if [ "$running" -ge "$JOBS" ]; then
-    wait -n
-    running=$((running - 1))
+  batch+=($!)
+  if [ "${#batch[@]}" -ge "$JOBS" ]; then
+    wait "${batch[@]}"  # this batch's fuzzers only (the display server is a child too)
+    batch=()
   fi
 done
-wait
+[ "${#batch[@]}" -eq 0 ] || wait "${batch[@]}"
 set -e
 fuzz_failed=""
 for target in $FUZZ_TARGETS; do

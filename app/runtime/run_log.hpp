@@ -78,12 +78,14 @@ class RunLog {
     const std::uint64_t w = written_.load(std::memory_order_relaxed);
     std::uint64_t buf[kWords];
     std::memcpy(buf, &r, sizeof(LogRow));
-    // Row w overwrites row w - cap_: say so before touching its words.
+    // Row w overwrites row w - cap_: say so before touching its words. Each word's store is a
+    // release, so a reader that loads (acquire) any word of this row also sees `started` = w + 1:
+    // the seqlock's order without a fence (which ThreadSanitizer does not model; on x86 a release
+    // store is the same plain store).
     started_.store(w + 1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_release);
     std::uint64_t* slot = words_.data() + (w % cap_) * kWords;
     for (std::size_t i = 0; i < kWords; ++i)
-      std::atomic_ref<std::uint64_t>(slot[i]).store(buf[i], std::memory_order_relaxed);
+      std::atomic_ref<std::uint64_t>(slot[i]).store(buf[i], std::memory_order_release);
     written_.store(w + 1, std::memory_order_release);
   }
   /// "record": whether append keeps rows (any thread).
@@ -117,9 +119,9 @@ class RunLog {
     const std::uint64_t* slot = words_.data() + (index % cap_) * kWords;
     for (std::size_t i = 0; i < kWords; ++i)
       buf[i] = std::atomic_ref<std::uint64_t>(const_cast<std::uint64_t&>(slot[i]))
-                   .load(std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_acquire);
-    // Any word of a newer row in the copy means the writer's `started` for it is visible now.
+                   .load(std::memory_order_acquire);
+    // Any word of a newer row in the copy was a release store after the writer's `started` for
+    // it, which the acquire load makes visible now.
     const std::uint64_t s = started_.load(std::memory_order_relaxed);
     if (s > cap_ && index < s - cap_) return false;  // overwritten, or being overwritten
     std::memcpy(&out, buf, sizeof(LogRow));
