@@ -208,15 +208,18 @@ TEST(ProgramSignals, SigtermAtTheFirstMomentNeverKills) {
 
 // Issue 21: SIGHUP (a closed terminal or SSH session) killed a --realtime run with nothing
 // written. It ends the run as SIGTERM does: the outputs of what ran, exit 0, marked interrupted.
-// The run has started once its real-time thread exists (a second task in /proc/PID/task).
+// The run has started once its real-time thread exists (a second task in /proc/PID/task); the
+// signal goes 0.2 s after that (about 60 cycles at 300 Hz in real time), so that there are rows to
+// write: sent the moment the thread appears, it can come before the thread's first cycle (on an
+// idle machine it did, 0 rows), which is a run stopped before it ran, not this test's case.
 TEST(ProgramSignals, SighupEndsARealtimeRunLikeSigterm) {
   ft::TempDir d;
   ft::writeText(d.file("long.yaml"), ft::scenarioText("duration: 60\n"));
-  const Timed t = signalWhen("exec " + ft::shellQuote(ft::forcelabBin()) +
-                                 " --headless --realtime --quiet --scenario " +
-                                 ft::shellQuote(d.file("long.yaml")) + " --out " +
-                                 ft::shellQuote(d.file("out")) + " 2>/dev/null",
-                             "[ $(ls /proc/$p/task 2>/dev/null | wc -l) -ge 2 ]", "HUP");
+  const Timed t = signalWhen(
+      "exec " + ft::shellQuote(ft::forcelabBin()) + " --headless --realtime --quiet --scenario " +
+          ft::shellQuote(d.file("long.yaml")) + " --out " + ft::shellQuote(d.file("out")) +
+          " 2>/dev/null",
+      "[ $(ls /proc/$p/task 2>/dev/null | wc -l) -ge 2 ] && sleep 0.2", "HUP");
   EXPECT_EQ(t.status, 0);
   const auto summary = ft::readSummary(d.file("out/summary.json"));
   EXPECT_EQ(summary["interrupted"], true);
